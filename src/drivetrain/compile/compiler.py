@@ -1,0 +1,321 @@
+"""Network compiler: flat network -> index-1 DAE -> generated functions (``CompiledSystem``).
+
+Pipeline: build every block's equations on shared node variables; add the node balances (the
+through variables at a node sum to zero); eliminate aliases; check the structure; reduce the
+index (Pantelides, dummy derivatives); lay the unknowns out in ``y``; generate the residual
+F(t, y, y', p, m), its sparse Jacobian dF/dy + cj dF/dy', zero-crossing functions, observed
+quantities, initial-value conditions and switched-constraint functions; write them as Python
+source and load it (compiled by numba unless DRIVETRAIN_JIT=0).
+
+The result depends only on the structure of the model (block types, options, vector sizes,
+connections); numbers enter at run time through the parameter vector ``p`` and the mode vector
+``m``.  Compiled systems are cached on disk by a hash of that structure and of this package.
+"""
+
+import functools
+import hashlib
+import pathlib
+import pickle
+
+import numpy as np
+
+from ..errors import StructureError
+
+SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+@functools.lru_cache(maxsize=1)
+def package_fingerprint():
+    digest = hashlib.sha256()
+    for path in sorted(SOURCE_ROOT.rglob("*.py")):
+        digest.update(str(path.relative_to(SOURCE_ROOT)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def structure_key(flat):
+    parts = [package_fingerprint()]
+    for path in sorted(flat.leaves):
+        parts.append(repr((path, flat.leaves[path].signature())))
+    parts.append(repr(sorted((d.name, tuple(m)) for d, m in flat.nodes)))
+    parts.append(repr(sorted((s, tuple(k)) for s, k in flat.nets)))
+    from ..codegen.module import jit_enabled
+
+    parts.append(f"jit={jit_enabled()}")
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
+
+
+class CompiledSystem:
+    """Plain data describing the compiled equations, plus the loaded generated module."""
+
+    def __init__(self):
+        self.key = None
+        self.slot_names = []          # name of each entry of y
+        self.slot_units = []
+        self.differential = None      # bool array: y[i] has a derivative in the DAE
+        self.guesses = None           # start values of y for the initialisation
+        self.parameters = []          # (path, name, size or None, offset)
+        self.n_parameters = 0
+        self.modes = []               # (path, name, initial, log, labels)
+        self.observables = []         # (name, unit, log)
+        self.energy_columns = None    # indices in observe() of stored, dissipated, supplied power
+        self.accumulators = None      # (supplied index, dissipated index) in y
+        self.initials = []            # (path, parameter or None, must or None, label)
+        self.zero_crossings = []      # (path, label)
+        self.guards = []              # (path, message)
+        self.switched = []            # (path, name)
+        self.jac_rows = self.jac_cols = None
+        self.fix_rows = self.fix_cols = None
+        self.sw_rows = self.sw_cols = None
+        self.n_states = 0
+        self.n_equations = 0
+        self.n_differentiated = 0
+        self.dummies = []
+        self.equation_labels = []     # (path, label) of each residual
+        self.module_body = ""
+        self.module = None
+
+    @property
+    def n(self):
+        return len(self.slot_names)
+
+    def load(self):
+        from ..codegen.module import load_module
+
+        if self.module is None:
+            self.module = load_module(self.module_body)
+        return self.module
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["module"] = None
+        return state
+
+
+def compile_network(flat, use_cache=True):
+    key = structure_key(flat)
+    from ..codegen.module import cache_dir
+
+    path = cache_dir() / f"system_{key}.pkl"
+    if use_cache and path.exists():
+        try:
+            with open(path, "rb") as handle:
+                compiled = pickle.load(handle)
+            compiled.load()
+            compiled.from_cache = True
+            return compiled
+        except Exception:  # a stale or broken cache entry is rebuilt
+            pass
+    compiled = _compile(flat)
+    compiled.key = key
+    compiled.load()
+    compiled.from_cache = False
+    if use_cache:
+        temporary = path.with_suffix(".tmp")
+        with open(temporary, "wb") as handle:
+            pickle.dump(compiled, handle)
+        temporary.replace(path)
+    return compiled
+
+
+def _compile(flat):
+    import casadi as ca
+
+    from ..core.builder import Builder, PortHandle
+    from . import structure
+    from .symbolic import SymbolicSystem
+    from ..codegen.pysource import function_source
+    from ..codegen.module import module_source
+    from ..solve.fixed import FIXED_STEP_SOURCE
+
+    system = SymbolicSystem()
+    handles = {path: {} for path in flat.leaves}
+    for domain, members in flat.nodes:
+        first = f"{members[0][0]}.{members[0][1]}"
+        across = system.new_variable(f"{first}.{domain.across}", domain.across_unit, log=False)
+        throughs = []
+        for leaf, port in members:
+            through = system.new_variable(f"{leaf}.{port}.{domain.through}", domain.through_unit,
+                                          log=False)
+            handles[leaf][port] = PortHandle(**{domain.across: across, domain.through: through})
+            throughs.append(through)
+            system.add_output(f"{leaf}.{port}.{domain.across}", across, domain.across_unit)
+            system.add_output(f"{leaf}.{port}.{domain.through}", through, domain.through_unit)
+        label = "node [" + ", ".join(f"{a}.{b}" for a, b in members) + "]"
+        system.add_equation(ca.sum1(ca.vertcat(*throughs)), "node", label)
+    for source, sinks in flat.nets:
+        leaf = flat.leaves[source[0]]
+        unit = leaf.port_declaration(source[1]).unit or leaf.signal_unit(source[1]) or "1"
+        value = system.new_variable(f"{source[0]}.{source[1]}", unit, log=True)
+        for end in [source] + list(sinks):
+            handles[end[0]][end[1]] = PortHandle(u=value)
+    for path, component in flat.leaves.items():
+        component.build(Builder(system, path, component, handles[path]))
+
+    # energy bookkeeping: two accumulator states integrate supplied and dissipated power
+    supplied = system.new_variable("~energy.supplied", "J", log=False)
+    dissipated = system.new_variable("~energy.dissipated", "J", log=False)
+    total_supplied = ca.sum1(ca.vertcat(*[p for _, p in system.supplied])) if system.supplied else 0
+    total_dissipated = (ca.sum1(ca.vertcat(*[p for _, p in system.dissipated]))
+                        if system.dissipated else 0)
+    system.add_equation(system.derivative(supplied) - total_supplied, "energy", "supplied")
+    system.add_equation(system.derivative(dissipated) - total_dissipated, "energy", "dissipated")
+    system.add_initial(supplied, ca.SX(0.0), "energy", None, True, "energy.supplied")
+    system.add_initial(dissipated, ca.SX(0.0), "energy", None, True, "energy.dissipated")
+    total_stored = ca.sum1(ca.vertcat(*[e for _, e in system.stored])) if system.stored else 0
+    system.add_output("~energy.stored", total_stored, "J", log=False)
+    system.add_output("~energy.dissipated_power", total_dissipated, "W", log=False)
+    system.add_output("~energy.supplied_power", total_supplied, "W", log=False)
+
+    # every declared variable is observable under its own name
+    for variable in list(system.variables):
+        if variable.order == 0 and not variable.name.startswith("~") and variable.name not in {
+                o[0] for o in system.outputs}:
+            system.add_output(variable.name, variable.symbol, variable.unit, log=variable.log)
+    for path, name, initial, log, labels, symbol in system.modes:
+        system.add_output(f"{path}.{name}", symbol, "1", log=log)
+
+    structure.eliminate_aliases(system, protected={supplied.name(), dissipated.name()})
+    structure.check_structure(system)
+    n_before = len(system.equations)
+    reduction = structure.pantelides(system)
+    point = _start_point(system, ca)
+    dummies = structure.select_dummy_derivatives(system, reduction, point)
+
+    compiled = CompiledSystem()
+    slots, derivative_symbols = _layout(system, dummies, ca)
+    if len(slots) != len(system.equations):
+        raise StructureError(
+            f"the compiled system has {len(system.equations)} equations for {len(slots)} "
+            "unknowns after index reduction")
+    compiled.slot_names = [v.name for v, _ in slots]
+    compiled.slot_units = [v.unit for v, _ in slots]
+    compiled.differential = np.array([d for _, d in slots], dtype=bool)
+    compiled.guesses = np.array([v.guess for v, _ in slots], dtype=float)
+    compiled.n_equations = len(system.equations)
+    compiled.equation_labels = [(path, label) for _, path, label in system.equations]
+    compiled.n_differentiated = len(system.equations) - n_before
+    compiled.dummies = sorted(dummies)
+    index = {name: i for i, name in enumerate(compiled.slot_names)}
+    compiled.accumulators = (index[supplied.name()], index[dissipated.name()])
+    compiled.n_states = int(compiled.differential.sum()) - 2
+
+    offset = 0
+    p_symbols = []
+    for path, name, size, symbols, _ in system.parameters:
+        compiled.parameters.append((path, name, size, offset))
+        p_symbols.extend(symbols)
+        offset += len(symbols)
+    compiled.n_parameters = offset
+    compiled.modes = [(p, n, i, log, labels) for p, n, i, log, labels, _ in system.modes]
+
+    t = system.time
+    Y = ca.vertcat(*[v.symbol for v, _ in slots]) if slots else ca.SX(0, 1)
+    YP = ca.vertcat(*derivative_symbols) if slots else ca.SX(0, 1)
+    P = ca.vertcat(*p_symbols) if p_symbols else ca.SX.sym("p_unused", 0, 1)
+    M = ca.vertcat(*[s for *_, s in system.modes]) if system.modes else ca.SX.sym("m_unused", 0, 1)
+    cj = ca.SX.sym("cj")
+    inputs = [t, Y, YP, P, M]
+    names = ["t", "y", "yp", "p", "m"]
+
+    F = ca.vertcat(*[e for e, _, _ in system.equations])
+    jac = ca.jacobian(F, Y) + cj * ca.jacobian(F, YP)
+    jac_sparse = ca.Function("jacobian", inputs + [cj], [jac])
+    sparsity = jac.sparsity()
+    compiled.jac_rows = np.array(sparsity.row(), dtype=np.int64)
+    compiled.jac_cols = np.array(sparsity.get_col(), dtype=np.int64)
+
+    roots = [z for z, _, _ in system.zero_crossings] + [g for g, _, _ in system.guards]
+    compiled.zero_crossings = [(p, l) for _, p, l in system.zero_crossings]
+    compiled.guards = [(p, m) for _, p, m in system.guards]
+    observed = [o[1] for o in system.outputs]
+    compiled.observables = [(o[0], o[2], o[3]) for o in system.outputs]
+    obs_index = {o[0]: i for i, o in enumerate(system.outputs)}
+    compiled.energy_columns = (obs_index["~energy.stored"], obs_index["~energy.dissipated_power"],
+                               obs_index["~energy.supplied_power"])
+
+    fix = [e - v for e, v, *_ in system.initials]
+    compiled.initials = [(i[2], i[3], i[4], i[5]) for i in system.initials]
+    fix_jac = ca.jacobian(ca.vertcat(*fix), Y) if fix else ca.SX(0, Y.shape[0])
+    compiled.fix_rows = np.array(fix_jac.sparsity().row(), dtype=np.int64)
+    compiled.fix_cols = np.array(fix_jac.sparsity().get_col(), dtype=np.int64)
+    sw = [s[0] for s in system.switched]
+    sw_active = [s[1] for s in system.switched]
+    compiled.switched = [(s[2], s[3]) for s in system.switched]
+    sw_jac = ca.jacobian(ca.vertcat(*sw), Y) if sw else ca.SX(0, Y.shape[0])
+    compiled.sw_rows = np.array(sw_jac.sparsity().row(), dtype=np.int64)
+    compiled.sw_cols = np.array(sw_jac.sparsity().get_col(), dtype=np.int64)
+
+    def vector(items):
+        return ca.vertcat(*items) if items else ca.SX(0, 1)
+
+    sources = [
+        function_source(ca.Function("residual", inputs, [F]), "residual", names),
+        function_source(jac_sparse, "jacobian", names + ["cj"]),
+        function_source(ca.Function("roots", inputs, [vector(roots)]), "roots", names),
+        function_source(ca.Function("observe", inputs, [vector(observed)]), "observe", names),
+        function_source(ca.Function("fixings", inputs, [vector(fix)]), "fixings", names),
+        function_source(ca.Function("fixings_jacobian", inputs, [fix_jac]), "fixings_jacobian",
+                        names),
+        function_source(ca.Function("switched", inputs, [vector(sw)]), "switched", names),
+        function_source(ca.Function("switched_active", inputs, [vector(sw_active)]),
+                        "switched_active", names),
+        function_source(ca.Function("switched_jacobian", inputs, [sw_jac]), "switched_jacobian",
+                        names),
+    ]
+    compiled.sizes = {"roots": len(roots), "observe": len(observed), "fixings": len(fix),
+                      "switched": len(sw), "jac_nnz": int(sparsity.nnz()),
+                      "fix_nnz": int(fix_jac.nnz()), "sw_nnz": int(sw_jac.nnz())}
+    compiled.module_body = module_source(sources, FIXED_STEP_SOURCE)
+    return compiled
+
+
+class _Point:
+    def __init__(self, inputs, values):
+        self.inputs = inputs
+        self.values = values
+
+
+def _start_point(system, ca):
+    """Numbers for every symbol, used to pick dummy derivatives by a numeric rank test."""
+    rng = np.random.default_rng(12345)
+    inputs, values = [system.time], [0.0]
+    for variable in system.variables:
+        inputs.append(variable.symbol)
+        values.append(variable.guess + rng.uniform(0.5, 1.5))
+    for _, _, _, symbols, value in system.parameters:
+        inputs.extend(symbols)
+        values.extend(value if isinstance(value, tuple) else [value])
+    for *_, initial, _log, _labels, symbol in [(m[0], m[1], m[2], m[3], m[4], m[5])
+                                              for m in system.modes]:
+        inputs.append(symbol)
+        values.append(initial)
+    return _Point(inputs, np.array(values, dtype=float))
+
+
+def _layout(system, dummies, ca):
+    """The unknowns y (with a flag: differential) and the symbols standing in y' for each."""
+    slots, derivative_symbols = [], []
+    used = {s.name() for e, _, _ in system.equations for s in ca.symvar(e)}
+    for variable in system.variables:
+        if variable.order != 0:
+            continue
+        chain = [variable]
+        while chain[-1].name in system.derivative_of and \
+                system.derivative_of[chain[-1].name] in used:
+            chain.append(system.by_name[system.derivative_of[chain[-1].name]])
+        # the variable and its dummy derivatives are unknowns of y; an unknown whose next
+        # derivative is not a dummy is differential, with that derivative as its y'
+        for level, member in enumerate(chain):
+            above = chain[level + 1] if level + 1 < len(chain) else None
+            above_is_derivative = above is not None and above.name not in dummies
+            if member.order > 0 and member.name not in dummies:
+                if above_is_derivative:
+                    raise StructureError(
+                        f"{variable.name}: the network needs its second derivative as a state; "
+                        "add inertia or compliance where a velocity is prescribed")
+                continue
+            slots.append((member, above_is_derivative))
+            derivative_symbols.append(above.symbol if above_is_derivative
+                                      else ca.SX.sym(f"unused_der({member.name})"))
+    return slots, derivative_symbols

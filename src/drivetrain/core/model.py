@@ -1,0 +1,157 @@
+"""``drivetrain.Model``: the public way to build, compile and simulate a network in Python.
+
+    model = dt.Model("first")
+    model.add("J1", "Inertia", inertia=2.0, initial_velocity="100 rpm")
+    model.add("ground", "MechanicalRotationalReference")
+    model.add("d", "RotationalDamper", damping_coefficient=0.5)
+    model.connect("J1.I", "d.R")
+    model.connect("d.C", "ground.W")
+    result = model.simulate(stop_time=1.0)
+    result["J1.w"]
+"""
+
+import math
+import numbers
+
+from ..errors import ModelError
+from .network import Network, flatten
+
+SIMULATION_DEFAULTS = {
+    "stop_time": 10.0,
+    "solver": "variable",
+    "relative_tolerance": 1e-6,
+    "absolute_tolerance": 1e-8,
+    "max_step": None,
+    "fixed_step": 1e-3,
+    "local_solver": "backward_euler",
+    "nonlinear_iterations": 3,
+    "output_interval": None,
+    "start_time": 0.0,
+}
+SOLVERS = ("variable", "fixed")
+LOCAL_SOLVERS = ("backward_euler", "trapezoidal")
+
+
+class Model(Network):
+    def __init__(self, name="model"):
+        super().__init__(name)
+        self.simulation = dict(SIMULATION_DEFAULTS)
+        self.log = "all"
+        self._compiled = {}
+
+    # ---- compiling -----------------------------------------------------------------------
+    def flatten(self):
+        return flatten(self)
+
+    def compile(self, use_cache=True):
+        """Compile the equations (or fetch them from the cache); returns the CompiledSystem."""
+        from ..compile.compiler import compile_network, structure_key
+
+        flat = self.flatten()
+        key = structure_key(flat)
+        if key not in self._compiled:
+            self._compiled[key] = compile_network(flat, use_cache=use_cache)
+        return self._compiled[key]
+
+    def check(self):
+        """Parse, validate and compile without simulating; a report of the structure."""
+        compiled = self.compile()
+        flat = self.flatten()
+        return {
+            "blocks": len(flat.leaves),
+            "nodes": len(flat.nodes),
+            "equations": compiled.n_equations,
+            "unknowns": compiled.n,
+            "states": compiled.n_states,
+            "degrees_of_freedom": compiled.n_states,
+            "differentiated_equations": compiled.n_differentiated,
+            "switched_constraints": len(compiled.switched),
+            "zero_crossings": len(compiled.zero_crossings),
+            "modes": len(compiled.modes),
+        }
+
+    # ---- simulating ----------------------------------------------------------------------
+    def settings(self, **overrides):
+        settings = dict(self.simulation)
+        for key, value in overrides.items():
+            if key not in SIMULATION_DEFAULTS:
+                import difflib
+
+                close = difflib.get_close_matches(key, list(SIMULATION_DEFAULTS), n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise ModelError(f"simulation: unknown setting {key!r}{hint}; valid: "
+                                 f"{', '.join(SIMULATION_DEFAULTS)}")
+            settings[key] = value
+        return validate_settings(settings)
+
+    def simulate(self, log=None, **overrides):
+        """Simulate; keyword arguments override the simulation settings."""
+        from ..results import Recorder
+        from ..solve.runtime import Runtime
+
+        settings = self.settings(**overrides)
+        compiled = self.compile()
+        flat = self.flatten()
+        runtime = Runtime(compiled, flat, start_time=settings["start_time"])
+        recorder = Recorder(runtime, self.log if log is None else log)
+        runtime.initialize(recorder)
+        stop = settings["stop_time"]
+        events = set()
+        for component in flat.leaves.values():
+            events.update(float(x) for x in component.time_events(stop))
+        if settings["solver"] == "variable":
+            from ..solve.variable import run_variable
+
+            interval = settings["output_interval"] or (stop - settings["start_time"]) / 1000.0
+            grid = output_grid(settings["start_time"], stop, interval)
+            run_variable(runtime, recorder, stop, settings["relative_tolerance"],
+                         settings["absolute_tolerance"], settings["max_step"], grid, events)
+        else:
+            from ..solve.fixed import run_fixed
+
+            recorder.add(runtime.t0, runtime.y, runtime.yp)
+            run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
+                      settings["nonlinear_iterations"], settings["output_interval"])
+        return recorder.result()
+
+
+def output_grid(start, stop, interval):
+    count = int(math.floor((stop - start) / interval + 1e-9))
+    grid = [start + k * interval for k in range(1, count + 1)]
+    if not grid or grid[-1] < stop - 1e-12 * max(1.0, abs(stop)):
+        grid.append(stop)
+    return grid
+
+
+def _positive(settings, key, allow_none=False):
+    value = settings[key]
+    if value is None and allow_none:
+        return
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) \
+            or value <= 0:
+        raise ModelError(f"simulation: {key} must be a number greater than zero, got {value!r}")
+    settings[key] = float(value)
+
+
+def validate_settings(settings):
+    if settings["solver"] not in SOLVERS:
+        raise ModelError(f"simulation: solver {settings['solver']!r} is not valid; "
+                         f"valid: {', '.join(SOLVERS)}")
+    if settings["local_solver"] not in LOCAL_SOLVERS:
+        raise ModelError(f"simulation: local_solver {settings['local_solver']!r} is not valid; "
+                         f"valid: {', '.join(LOCAL_SOLVERS)}")
+    for key in ("stop_time", "relative_tolerance", "absolute_tolerance", "fixed_step"):
+        _positive(settings, key)
+    for key in ("max_step", "output_interval"):
+        _positive(settings, key, allow_none=True)
+    start = settings["start_time"]
+    if isinstance(start, bool) or not isinstance(start, numbers.Real) or not math.isfinite(start):
+        raise ModelError(f"simulation: start_time must be a number, got {start!r}")
+    if settings["stop_time"] <= start:
+        raise ModelError(f"simulation: stop_time ({settings['stop_time']:g} s) must be after "
+                         f"start_time ({start:g} s)")
+    iterations = settings["nonlinear_iterations"]
+    if isinstance(iterations, bool) or not isinstance(iterations, numbers.Integral) or iterations < 1:
+        raise ModelError(f"simulation: nonlinear_iterations must be a whole number >= 1, got "
+                         f"{iterations!r}")
+    return settings

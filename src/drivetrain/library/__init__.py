@@ -1,0 +1,1 @@
+"""The block library, in folders that mirror the block reference's libraries."""

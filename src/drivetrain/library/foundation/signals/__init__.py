@@ -1,0 +1,1 @@
+"""Mechanical foundation blocks and physical-signal blocks (not in the block reference)."""

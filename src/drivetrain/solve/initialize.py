@@ -1,0 +1,217 @@
+"""Consistent initial states and projection after mode changes.
+
+Both are one problem: find y and the derivatives y' of the differential unknowns such that
+
+    F(t, y, y') = 0,  the required ("must") initial values hold,  active switched constraints hold,
+
+while staying as close as possible to what is wanted: the guessed initial values (at the start)
+or the state before the event, weighted by the mass matrix |dF/dy'| (after a mode change, so that
+locking two inertias conserves their momentum).  It is solved by Gauss-Newton steps on the KKT
+system of this constrained least-squares problem.  When the required values cannot all hold, the
+error names the ones in conflict.
+"""
+
+import numpy as np
+
+from ..errors import InitializationError
+
+DENSE_LIMIT = 600
+
+
+class Problem:
+    """Which rows are hard, which soft, and the reference point for projection."""
+
+    def __init__(self, hard_fix, soft_fix, soft_weight=1.0, reference=None, reference_weight=None):
+        self.hard_fix = np.asarray(hard_fix, dtype=int)
+        self.soft_fix = np.asarray(soft_fix, dtype=int)
+        self.soft_weight = soft_weight
+        self.reference = reference
+        self.reference_weight = reference_weight
+
+
+def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations=60):
+    c = runtime.compiled
+    n = c.n
+    diff = np.flatnonzero(c.differential)
+    nd = diff.size
+    position = -np.ones(n, dtype=int)
+    position[diff] = n + np.arange(nd)
+    y = np.array(y, dtype=float)
+    yp = np.array(yp, dtype=float)
+    nu = n + nd
+    last_norm = np.inf
+    for iteration in range(max_iterations):
+        F = runtime.residual(t, y, yp)
+        j0 = runtime.jacobian(t, y, yp, 0.0)
+        j1 = runtime.jacobian(t, y, yp, 1.0) - j0
+        fix = runtime.fixings(t, y, yp)
+        fix_j = runtime.fixings_jacobian(t, y, yp)
+        active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
+        sw = runtime.switched(t, y, yp)[active]
+        sw_j = runtime.switched_jacobian(t, y, yp)
+
+        rows, cols, vals = [c.jac_rows], [c.jac_cols], [j0]
+        yp_cols = position[c.jac_cols]
+        keep = (yp_cols >= 0) & (j1 != 0.0)
+        rows.append(c.jac_rows[keep])
+        cols.append(yp_cols[keep])
+        vals.append(j1[keep])
+        constraint_values = [F]
+        offset = n
+        hard = problem.hard_fix
+        if hard.size:
+            select = np.isin(c.fix_rows, hard)
+            remap = -np.ones(max(len(fix), 1), dtype=int)
+            remap[hard] = offset + np.arange(hard.size)
+            rows.append(remap[c.fix_rows[select]])
+            cols.append(c.fix_cols[select])
+            vals.append(fix_j[select])
+            constraint_values.append(fix[hard])
+            offset += hard.size
+        if active.size:
+            select = np.isin(c.sw_rows, active)
+            remap = -np.ones(max(len(runtime.switched(t, y, yp)), 1), dtype=int)
+            remap[active] = offset + np.arange(active.size)
+            rows.append(remap[c.sw_rows[select]])
+            cols.append(c.sw_cols[select])
+            vals.append(sw_j[select])
+            constraint_values.append(sw)
+            offset += active.size
+        m_rows = offset
+        cvec = np.concatenate(constraint_values)
+
+        # soft residuals s(u) and their Jacobian S
+        s_rows, s_cols, s_vals, s_values = [], [], [], []
+        count = 0
+        soft = problem.soft_fix
+        if soft.size:
+            weight = np.sqrt(problem.soft_weight)
+            select = np.isin(c.fix_rows, soft)
+            remap = -np.ones(max(len(fix), 1), dtype=int)
+            remap[soft] = np.arange(soft.size)
+            s_rows.append(remap[c.fix_rows[select]])
+            s_cols.append(c.fix_cols[select])
+            s_vals.append(weight * fix_j[select])
+            s_values.append(weight * fix[soft])
+            count += soft.size
+        if problem.reference is not None:
+            weight = np.sqrt(problem.reference_weight)
+            s_rows.append(count + np.arange(nd))
+            s_cols.append(diff)
+            s_vals.append(weight)
+            s_values.append(weight * (y[diff] - problem.reference[diff]))
+            count += nd
+        svec = np.concatenate(s_values) if s_values else np.zeros(0)
+
+        norm = np.max(np.abs(cvec)) if cvec.size else 0.0
+        C = _matrix(np.concatenate(rows), np.concatenate(cols), np.concatenate(vals), m_rows, nu)
+        S = _matrix(np.concatenate(s_rows) if s_rows else np.zeros(0, int),
+                    np.concatenate(s_cols) if s_cols else np.zeros(0, int),
+                    np.concatenate(s_vals) if s_vals else np.zeros(0), count, nu)
+        H = S.T @ S
+        gradient = S.T @ svec
+        damping = 1e-10 * (1.0 + _max_abs_diag(H))
+        step = _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows)
+        if step is None or not np.all(np.isfinite(step)):
+            raise _diagnose(runtime, t, y, yp, problem)
+        du = step[:nu]
+        y += du[:n]
+        yp[diff] += du[n:]
+        size = np.max(np.abs(du)) if du.size else 0.0
+        scale = 1.0 + np.max(np.abs(y)) if y.size else 1.0
+        if norm <= tolerance * scale and size <= 1e-9 * scale:
+            return y, yp
+        if iteration > 8 and norm > 10 * last_norm and norm > 1e3:
+            break
+        last_norm = min(last_norm, norm)
+    F = runtime.residual(t, y, yp)
+    if np.all(np.isfinite(F)) and np.max(np.abs(F)) <= 1e-7 * (1 + np.max(np.abs(y))):
+        return y, yp
+    worst = np.argsort(-np.abs(np.nan_to_num(F, nan=np.inf)))[:3]
+    labels = [f"{c.equation_labels[i][0]} ({c.equation_labels[i][1] or 'equation'}): "
+              f"residual {F[i]:.3g}" for i in worst if not np.isclose(F[i], 0.0)]
+    raise InitializationError(
+        f"no consistent state found at t = {t:g} s; the equations that cannot be met: "
+        + "; ".join(labels or ["(the iteration did not converge)"]))
+
+
+def _max_abs_diag(H):
+    diagonal = H.diagonal() if hasattr(H, "diagonal") else np.diag(H)
+    return float(np.max(np.abs(diagonal))) if diagonal.size else 0.0
+
+
+def _matrix(rows, cols, vals, m, n):
+    import scipy.sparse as sp
+
+    return sp.csr_matrix((vals, (rows, cols)), shape=(m, n))
+
+
+def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
+    import scipy.sparse as sp
+
+    K = sp.bmat([[H + damping * sp.identity(nu), C.T], [C, None]], format="csc")
+    rhs = -np.concatenate([gradient, cvec])
+    if nu + m_rows <= DENSE_LIMIT:
+        dense = K.toarray()
+        try:
+            solution = np.linalg.solve(dense, rhs)
+        except np.linalg.LinAlgError:
+            return None
+        if np.linalg.cond(dense) > 1e15:
+            return None
+        return solution
+    import scipy.sparse.linalg as spla
+
+    try:
+        lu = spla.splu(K)
+    except RuntimeError:
+        return None
+    solution = lu.solve(rhs)
+    if not np.all(np.isfinite(solution)):
+        return None
+    residual = K @ solution - rhs
+    if np.max(np.abs(residual)) > 1e-6 * (1 + np.max(np.abs(rhs))):
+        return None
+    return solution
+
+
+def _diagnose(runtime, t, y, yp, problem):
+    """Name the required initial values (or switched constraints) that conflict."""
+    c = runtime.compiled
+    n = c.n
+    diff = np.flatnonzero(c.differential)
+    j0 = runtime.jacobian(t, y, yp, 0.0)
+    j1 = runtime.jacobian(t, y, yp, 1.0) - j0
+    A = np.zeros((n, n + diff.size))
+    np.add.at(A, (c.jac_rows, c.jac_cols), j0)
+    position = -np.ones(n, dtype=int)
+    position[diff] = n + np.arange(diff.size)
+    keep = position[c.jac_cols] >= 0
+    np.add.at(A, (c.jac_rows[keep], position[c.jac_cols[keep]]), j1[keep])
+    base_rank = np.linalg.matrix_rank(A)
+    if base_rank < n:
+        return InitializationError(
+            f"at t = {t:g} s the equations are singular even before initial values are applied "
+            "(a redundant constraint or a locked set that fixes the same motion twice)")
+    fix_j = runtime.fixings_jacobian(t, y, yp)
+    rows = [A]
+    accepted = []
+    for k in problem.hard_fix:
+        row = np.zeros((1, n + diff.size))
+        select = c.fix_rows == k
+        np.add.at(row[0], c.fix_cols[select], fix_j[select])
+        trial = np.vstack(rows + [row])
+        if np.linalg.matrix_rank(trial) < trial.shape[0]:
+            path, parameter, _, label = c.initials[k]
+            others = [c.initials[j][3] for j in accepted]
+            what = f"{path}.{parameter}" if parameter else label
+            with_text = f" together with {', '.join(others)}" if others else ""
+            return InitializationError(
+                f"initial values conflict: {what} (set explicitly, so it must hold) cannot be met"
+                f"{with_text} under the constraints between the blocks; leave one of them unset "
+                "so that it follows from the others")
+        rows.append(row)
+        accepted.append(k)
+    return InitializationError(
+        f"no consistent state at t = {t:g} s: the switched constraints active now cannot all "
+        "hold together with the required initial values")

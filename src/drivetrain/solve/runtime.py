@@ -1,0 +1,202 @@
+"""A compiled system bound to numbers: parameters, modes, the current state and the event loop.
+
+The solvers (variable and fixed step) drive a ``Runtime``; it evaluates the generated functions,
+finds consistent states, runs the blocks' mode-transition rules on one consistent state (all
+blocks decide together, then the state is projected onto the new modes, until nothing changes)
+and turns failures into a SimulationError that carries the results so far.
+"""
+
+import numpy as np
+
+from ..core.component import Component
+from ..errors import SimulationError
+from .initialize import Problem, solve_consistent
+
+MAX_MODE_ITERATIONS = 20
+
+
+class ModeState:
+    """What a block's ``transition`` rule sees: its own quantities by local name."""
+
+    def __init__(self, runtime, path, t, observed, initial):
+        self._runtime = runtime
+        self._path = path
+        self.t = t
+        self._observed = observed
+        self.initial = initial
+
+    def __getitem__(self, name):
+        index = self._runtime.observable_index.get(f"{self._path}.{name}")
+        if index is None:
+            raise KeyError(f"{self._path}: no quantity {name!r} to decide modes on")
+        return float(self._observed[index])
+
+    def mode(self, name="mode"):
+        return float(self._runtime.m[self._runtime.mode_index[(self._path, name)]])
+
+
+class Runtime:
+    def __init__(self, compiled, flat, start_time=0.0):
+        self.compiled = compiled
+        self.module = compiled.module
+        self.n = compiled.n
+        self.components = flat.leaves
+        self.p = bind_parameters(compiled, flat)
+        self.m = np.array([float(initial) for _, _, initial, _, _ in compiled.modes])
+        self.mode_index = {(path, name): i for i, (path, name, *_) in enumerate(compiled.modes)}
+        self.observable_index = {name: i for i, (name, _, _) in enumerate(compiled.observables)}
+        self.t0 = float(start_time)
+        self.y = compiled.guesses.copy()
+        self.yp = np.zeros(self.n)
+        self.events = []
+        self.deciders = [(path, comp) for path, comp in flat.leaves.items()
+                         if type(comp).transition is not Component.transition]
+        self.musts = []
+        for k, (path, parameter, must, _) in enumerate(compiled.initials):
+            if parameter is not None and must is None:
+                must = parameter in self.components[path].explicit
+            self.musts.append(bool(must))
+        sizes = compiled.sizes
+        self._r = np.zeros(self.n)
+        self._jv = np.zeros(sizes["jac_nnz"])
+        self._g = np.zeros(sizes["roots"])
+        self._obs = np.zeros(sizes["observe"])
+        self._fix = np.zeros(sizes["fixings"])
+        self._fixj = np.zeros(sizes["fix_nnz"])
+        self._sw = np.zeros(sizes["switched"])
+        self._swa = np.zeros(sizes["switched"])
+        self._swj = np.zeros(sizes["sw_nnz"])
+        self.n_zero_crossings = len(compiled.zero_crossings)
+
+    # ---- generated functions -------------------------------------------------------------
+    def residual(self, t, y, yp):
+        self.module.residual(t, y, yp, self.p, self.m, self._r)
+        return self._r.copy()
+
+    def jacobian(self, t, y, yp, cj):
+        self.module.jacobian(t, y, yp, self.p, self.m, cj, self._jv)
+        return self._jv.copy()
+
+    def roots(self, t, y, yp):
+        self.module.roots(t, y, yp, self.p, self.m, self._g)
+        return self._g.copy()
+
+    def observe(self, t, y, yp):
+        self.module.observe(t, y, yp, self.p, self.m, self._obs)
+        return self._obs.copy()
+
+    def fixings(self, t, y, yp):
+        self.module.fixings(t, y, yp, self.p, self.m, self._fix)
+        return self._fix.copy()
+
+    def fixings_jacobian(self, t, y, yp):
+        self.module.fixings_jacobian(t, y, yp, self.p, self.m, self._fixj)
+        return self._fixj.copy()
+
+    def switched(self, t, y, yp):
+        self.module.switched(t, y, yp, self.p, self.m, self._sw)
+        return self._sw.copy()
+
+    def switched_active(self, t, y, yp):
+        self.module.switched_active(t, y, yp, self.p, self.m, self._swa)
+        return self._swa.copy()
+
+    def switched_jacobian(self, t, y, yp):
+        self.module.switched_jacobian(t, y, yp, self.p, self.m, self._swj)
+        return self._swj.copy()
+
+    # ---- states --------------------------------------------------------------------------
+    def initialize(self, recorder):
+        """Consistent state at the start time, then the blocks' initial mode decisions."""
+        musts = [k for k, must in enumerate(self.musts) if must]
+        guesses = [k for k, must in enumerate(self.musts) if not must]
+        problem = Problem(musts, guesses)
+        y, yp = solve_consistent(self, self.t0, self.y, self.yp, problem)
+        y, yp = self.decide_modes(self.t0, y, yp, recorder, initial=True)
+        self.y, self.yp = y, yp
+        return y, yp
+
+    def project(self, t, y, yp):
+        """The consistent state nearest (mass-weighted) to y after a mode change."""
+        j0 = self.jacobian(t, y, yp, 0.0)
+        j1 = self.jacobian(t, y, yp, 1.0) - j0
+        diff = np.flatnonzero(self.compiled.differential)
+        mass = np.zeros(self.n)
+        np.maximum.at(mass, self.compiled.jac_cols, np.abs(j1))
+        weight = mass[diff]
+        floor = 1e-9 * (weight.max() if weight.size and weight.max() > 0 else 1.0)
+        weight = np.maximum(weight, floor)
+        problem = Problem([], [], reference=np.array(y), reference_weight=weight)
+        return solve_consistent(self, t, y, yp, problem)
+
+    def decide_modes(self, t, y, yp, recorder, initial=False):
+        """Run every block's transition rule on one consistent state until no mode changes."""
+        if not self.deciders:
+            return y, yp
+        history = []
+        for _ in range(MAX_MODE_ITERATIONS):
+            observed = self.observe(t, y, yp)
+            changes = []
+            for path, component in self.deciders:
+                new = component.transition(ModeState(self, path, t, observed, initial))
+                for name, value in (new or {}).items():
+                    index = self.mode_index[(path, name)]
+                    if float(value) != self.m[index]:
+                        changes.append((index, path, name, self.m[index], float(value)))
+            if not changes:
+                return y, yp
+            for index, path, name, old, new in changes:
+                self.m[index] = new
+                self.events.append((t, path, f"{name} {_label(self.compiled, index, old)} -> "
+                                             f"{_label(self.compiled, index, new)}"))
+                history.append(path)
+            y, yp = self.project(t, y, yp)
+            initial = False
+        blocks = sorted(set(history))
+        raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
+                           f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
+                           recorder)
+
+    def handle_event(self, t, y, yp, recorder, projection_step=None):
+        y, yp = self.decide_modes(t, np.array(y), np.array(yp), recorder)
+        return y, yp
+
+    def check_guards(self, t, y, yp, recorder):
+        if not self.compiled.guards:
+            return
+        g = self.roots(t, y, yp)[self.n_zero_crossings:]
+        for value, (path, message) in zip(g, self.compiled.guards):
+            if value > 0:
+                raise self.failure(f"{path}: {message} at t = {t:.6g} s", recorder)
+
+    def failure(self, message, recorder):
+        partial = recorder.result() if recorder is not None else None
+        return SimulationError(message, partial)
+
+
+def _label(compiled, index, value):
+    labels = compiled.modes[index][4]
+    if labels and int(value) in labels:
+        return labels[int(value)]
+    return f"{value:g}"
+
+
+def bind_parameters(compiled, flat):
+    p = np.zeros(compiled.n_parameters)
+    derived_cache = {}
+    for path, name, size, offset in compiled.parameters:
+        component = flat.leaves[path]
+        if name.startswith("~"):
+            if path not in derived_cache:
+                derived_cache[path] = component.derived_parameters()
+            value = derived_cache[path][name[1:]]
+        else:
+            value = component.values[name]
+        if size is None:
+            p[offset] = float(value)
+        else:
+            values = np.asarray(value, dtype=float).ravel()
+            if values.size != size:
+                raise SimulationError(f"{path}.{name}: size changed from {size} to {values.size}")
+            p[offset:offset + size] = values
+    return p

@@ -1,0 +1,109 @@
+"""Variable-step integration with SUNDIALS IDA (BDF) through scikit-sundae.
+
+The integrator stops exactly at time events (signal steps, table breakpoints) through ``tstop``
+and at zero crossings through IDA's root finding; at each stop the runtime decides modes, the
+state is made consistent again and the integrator restarts from it.
+"""
+
+import numpy as np
+
+SPARSE_LIMIT = 120
+
+
+def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_times, time_events):
+    import sksundae
+
+    compiled = runtime.compiled
+    module = runtime.module
+    p, m = runtime.p, runtime.m
+    n = runtime.n
+    rows, cols = compiled.jac_rows, compiled.jac_cols
+    use_sparse = n > SPARSE_LIMIT
+    stats = {"nfev": 0, "njev": 0, "restarts": 0}
+
+    def residual(t, y, yp, res):
+        module.residual(t, y, yp, p, m, res)
+
+    values = np.zeros(rows.size)
+    if use_sparse:
+        import scipy.sparse as sp
+
+        pattern = sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+        pattern.sort_indices()
+        # generated values are in CasADi's column-major order, which is CSC order too
+        order = np.lexsort((rows, cols))
+
+        def jacobian(t, y, yp, res, cj, JJ):
+            module.jacobian(t, y, yp, p, m, cj, values)
+            JJ[:] = values[order]
+    else:
+        def jacobian(t, y, yp, res, cj, JJ):
+            module.jacobian(t, y, yp, p, m, cj, values)
+            JJ[:, :] = 0.0
+            np.add.at(JJ, (rows, cols), values)
+
+    n_roots = compiled.sizes["roots"]
+    roots_buffer = np.zeros(n_roots)
+
+    def events(t, y, yp, ev):
+        module.roots(t, y, yp, p, m, ev)
+
+    options = dict(rtol=rtol, atol=atol, algebraic_idx=np.flatnonzero(~compiled.differential),
+                   jacfn=jacobian, max_num_steps=100000, max_step=max_step or 0.0)
+    if use_sparse:
+        options.update(linsolver="sparse", sparsity=pattern)
+    if n_roots:
+        events.terminal = [True] * n_roots
+        events.direction = [0] * n_roots
+        options.update(eventsfn=events, num_events=n_roots)
+    del roots_buffer
+
+    base_nfev = base_njev = 0
+
+    def start(t, y, yp):
+        nonlocal base_nfev, base_njev
+        base_nfev, base_njev = stats["nfev"], stats["njev"]
+        solver = sksundae.ida.IDA(residual, **options)
+        solver.init_step(t, y, yp)
+        stats["restarts"] += 1
+        return solver
+
+    t = runtime.t0
+    y, yp = runtime.y.copy(), runtime.yp.copy()
+    recorder.add(t, y, yp)
+    solver = start(t, y, yp)
+    grid = [x for x in output_times if x > t]
+    pending_events = sorted(x for x in set(time_events) if t < x <= stop_time)
+    grid_index = 0
+    while t < stop_time * (1 - 1e-15) - 1e-300:
+        next_event = pending_events[0] if pending_events else stop_time
+        target = grid[grid_index] if grid_index < len(grid) else stop_time
+        target = min(target, next_event)
+        try:
+            step = solver.step(target, tstop=next_event)
+        except RuntimeError as problem:
+            raise runtime.failure(f"variable-step solver failed near t = {t:.6g} s: {problem}",
+                                  recorder) from None
+        stats["nfev"] = base_nfev + (step.nfev or 0)  # IDA counts since its last start
+        stats["njev"] = base_njev + (step.njev or 0)
+        if not step.success:
+            raise runtime.failure(f"variable-step solver failed near t = {step.t:.6g} s: "
+                                  f"{step.message}", recorder)
+        t, y, yp = float(step.t), np.array(step.y), np.array(step.yp)
+        runtime.check_guards(t, y, yp, recorder)
+        if step.status == 2:  # zero crossing
+            y, yp = runtime.handle_event(t, y, yp, recorder)
+            recorder.add(t, y, yp)
+            solver = start(t, y, yp)
+            continue
+        if pending_events and abs(t - next_event) <= 1e-12 * max(1.0, abs(t)):
+            t = next_event
+            pending_events.pop(0)
+            y, yp = runtime.project(t, y, yp)
+            y, yp = runtime.handle_event(t, y, yp, recorder)
+            solver = start(t, y, yp)
+        while grid_index < len(grid) and grid[grid_index] <= t * (1 + 1e-14) + 1e-300:
+            grid_index += 1
+        recorder.add(t, y, yp)
+    recorder.stats.update(stats)
+    return recorder
