@@ -144,12 +144,24 @@ def _match(n_rows, rows_cols, n_cols):
     return row_to_col, col_to_row
 
 
+def _owner(name):
+    """The block of a variable: names are '<block path>.<name>' or '<block path>.<PORT>.<w|t|v|f>'
+    (port names start with a capital letter)."""
+    parts = name.split(".")
+    if len(parts) >= 3 and parts[-1] in ("w", "t", "v", "f") and parts[-2][:1].isupper():
+        return ".".join(parts[:-2])
+    return ".".join(parts[:-1])
+
+
 def check_structure(system):
     """Raise StructureError naming the blocks when equations and unknowns cannot be matched."""
-    bases = [v for v in system.variables if v.order == 0]
+    # the energy accumulators are determined by their own equations; leaving them out keeps
+    # their power terms from hiding an undetermined velocity
+    bases = [v for v in system.variables if v.order == 0 and not v.name.startswith("~")]
     base_index = {v.name: i for i, v in enumerate(bases)}
     by_symbol = {v.name: base_index[v.base] for v in system.variables if v.base in base_index}
-    rows = [incidence(e, by_symbol) for e, _, _ in system.equations]
+    equations = [item for item in system.equations if item[1] != "energy"]
+    rows = [incidence(e, by_symbol) for e, _, _ in equations]
     row_to_col, col_to_row = _match(len(rows), rows, len(bases))
     unmatched_rows = [r for r, c in enumerate(row_to_col) if c < 0]
     unmatched_cols = [c for c in range(len(bases)) if col_to_row[c] < 0]
@@ -165,8 +177,9 @@ def check_structure(system):
                 if m >= 0 and m not in seen_rows:
                     seen_rows.add(m)
                     frontier.append(m)
-        blocks = sorted({system.equations[r][1] for r in seen_rows})
-        labels = sorted({f"{system.equations[r][1]} ({system.equations[r][2] or 'equation'})"
+        owners = {_owner(bases[c].name) for r in seen_rows for c in rows[r]}
+        blocks = sorted(({equations[r][1] for r in seen_rows} | owners) - {"node"})
+        labels = sorted({f"{equations[r][1]} ({equations[r][2] or 'equation'})"
                          for r in unmatched_rows})
         problems.append(
             f"over-constrained motion: the blocks {', '.join(blocks)} impose more conditions "
@@ -186,8 +199,7 @@ def check_structure(system):
                     seen_cols.add(m)
                     frontier.append(m)
         names = sorted(bases[c].name for c in unmatched_cols)
-        blocks = sorted({n.rsplit(".", 2)[0] if n.count(".") >= 2 else n.rsplit(".", 1)[0]
-                         for n in (bases[c].name for c in seen_cols)})
+        blocks = sorted({_owner(bases[c].name) for c in seen_cols})
         problems.append(
             f"undetermined motion: nothing determines {', '.join(names)} (blocks involved: "
             f"{', '.join(blocks)}); for example two torque sources meeting at a node with no "

@@ -175,8 +175,13 @@ def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
     return solution
 
 
-def _diagnose(runtime, t, y, yp, problem):
-    """Name the required initial values (or switched constraints) that conflict."""
+def _initial_label(initial):
+    path, parameter, _, label = initial
+    return f"{path}.{parameter}" if parameter else label
+
+
+def _constraint_matrix(runtime, t, y, yp):
+    """Dense dF/d(y, y'_differential) at a point."""
     c = runtime.compiled
     n = c.n
     diff = np.flatnonzero(c.differential)
@@ -188,30 +193,56 @@ def _diagnose(runtime, t, y, yp, problem):
     position[diff] = n + np.arange(diff.size)
     keep = position[c.jac_cols] >= 0
     np.add.at(A, (c.jac_rows[keep], position[c.jac_cols[keep]]), j1[keep])
-    base_rank = np.linalg.matrix_rank(A)
-    if base_rank < n:
-        return InitializationError(
+    return A
+
+
+def independent_musts(runtime, t, y, yp, musts):
+    """Split the required initial values into independent ones and ones implied by them."""
+    c = runtime.compiled
+    A = _constraint_matrix(runtime, t, y, yp)
+    if np.linalg.matrix_rank(A) < c.n:
+        raise InitializationError(
             f"at t = {t:g} s the equations are singular even before initial values are applied "
             "(a redundant constraint or a locked set that fixes the same motion twice)")
     fix_j = runtime.fixings_jacobian(t, y, yp)
-    rows = [A]
-    accepted = []
-    for k in problem.hard_fix:
-        row = np.zeros((1, n + diff.size))
+    rows, kept, dropped = [A], [], []
+    for k in musts:
+        row = np.zeros((1, A.shape[1]))
         select = c.fix_rows == k
         np.add.at(row[0], c.fix_cols[select], fix_j[select])
         trial = np.vstack(rows + [row])
         if np.linalg.matrix_rank(trial) < trial.shape[0]:
-            path, parameter, _, label = c.initials[k]
-            others = [c.initials[j][3] for j in accepted]
-            what = f"{path}.{parameter}" if parameter else label
-            with_text = f" together with {', '.join(others)}" if others else ""
-            return InitializationError(
-                f"initial values conflict: {what} (set explicitly, so it must hold) cannot be met"
-                f"{with_text} under the constraints between the blocks; leave one of them unset "
-                "so that it follows from the others")
-        rows.append(row)
-        accepted.append(k)
+            dropped.append(k)
+        else:
+            rows.append(row)
+            kept.append(k)
+    return kept, dropped
+
+
+def conflict(runtime, k, kept):
+    c = runtime.compiled
+    others = [_initial_label(c.initials[j]) for j in kept]
+    with_text = f" together with {', '.join(others)}" if others else ""
+    return InitializationError(
+        f"initial values conflict: {_initial_label(c.initials[k])} (set explicitly, so it must "
+        f"hold) cannot be met{with_text} under the constraints between the blocks; leave one of "
+        "them unset so that it follows from the others")
+
+
+def _diagnose(runtime, t, y, yp, problem):
+    """The error to raise when the KKT system is singular."""
+    kept, dropped = independent_musts(runtime, t, y, yp, problem.hard_fix)
+    if dropped:
+        return RedundantMusts(kept, dropped)
     return InitializationError(
         f"no consistent state at t = {t:g} s: the switched constraints active now cannot all "
         "hold together with the required initial values")
+
+
+class RedundantMusts(InitializationError):
+    """Some required initial values follow from others; they are checked after the solve."""
+
+    def __init__(self, kept, dropped):
+        super().__init__("redundant required initial values")
+        self.kept = kept
+        self.dropped = dropped

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..core.component import Component
 from ..errors import SimulationError
-from .initialize import Problem, solve_consistent
+from .initialize import Problem, RedundantMusts, conflict, solve_consistent
 
 MAX_MODE_ITERATIONS = 20
 
@@ -110,8 +110,17 @@ class Runtime:
         """Consistent state at the start time, then the blocks' initial mode decisions."""
         musts = [k for k, must in enumerate(self.musts) if must]
         guesses = [k for k, must in enumerate(self.musts) if not must]
-        problem = Problem(musts, guesses)
-        y, yp = solve_consistent(self, self.t0, self.y, self.yp, problem)
+        try:
+            y, yp = solve_consistent(self, self.t0, self.y, self.yp, Problem(musts, guesses))
+        except RedundantMusts as redundant:
+            # required values implied by others: solve with the independent ones, then check
+            y, yp = solve_consistent(self, self.t0, self.y, self.yp,
+                                     Problem(redundant.kept, guesses))
+            values = self.fixings(self.t0, y, yp)
+            for k in redundant.dropped:
+                scale = 1.0 + abs(values[k]) + float(np.max(np.abs(y)))
+                if abs(values[k]) > 1e-8 * scale:
+                    raise conflict(self, k, redundant.kept) from None
         y, yp = self.decide_modes(self.t0, y, yp, recorder, initial=True)
         self.y, self.yp = y, yp
         return y, yp
@@ -128,6 +137,35 @@ class Runtime:
         weight = np.maximum(weight, floor)
         problem = Problem([], [], reference=np.array(y), reference_weight=weight)
         return solve_consistent(self, t, y, yp, problem)
+
+    def algebraic_rates(self, t, y, yp):
+        """y' with the rates of the algebraic unknowns filled in (IDA's predictor uses them).
+
+        Differentiating F = 0 along the solution: F_z z' + F_x' x'' = -(F_t + F_x x'), where z are
+        the algebraic and x the differential unknowns; the left matrix is the index-1 one."""
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        c = self.compiled
+        algebraic = ~c.differential
+        if not algebraic.any():
+            return yp
+        delta = 1e-7 * (1.0 + abs(t))
+        ahead = np.where(c.differential, y + delta * yp, y)
+        change = (self.residual(t + delta, ahead, yp) - self.residual(t, y, yp)) / delta
+        j0 = self.jacobian(t, y, yp, 0.0)
+        j1 = self.jacobian(t, y, yp, 1.0) - j0
+        values = np.where(algebraic[c.jac_cols], j0, j1)
+        matrix = sp.csc_matrix((values, (c.jac_rows, c.jac_cols)), shape=(self.n, self.n))
+        try:
+            rates = spla.spsolve(matrix, -change)
+        except RuntimeError:
+            return yp
+        if not np.all(np.isfinite(rates)):
+            return yp
+        result = np.array(yp, dtype=float)
+        result[algebraic] = rates[algebraic]
+        return result
 
     def decide_modes(self, t, y, yp, recorder, initial=False):
         """Run every block's transition rule on one consistent state until no mode changes."""
@@ -161,12 +199,13 @@ class Runtime:
         y, yp = self.decide_modes(t, np.array(y), np.array(yp), recorder)
         return y, yp
 
-    def check_guards(self, t, y, yp, recorder):
+    def check_guards(self, t, y, yp, recorder, at_root=False):
+        """Stop with an error when a guard of a block is violated (at a root: reached)."""
         if not self.compiled.guards:
             return
         g = self.roots(t, y, yp)[self.n_zero_crossings:]
         for value, (path, message) in zip(g, self.compiled.guards):
-            if value > 0:
+            if value > 0 or (at_root and value > -1e-9 * (1.0 + abs(value))):
                 raise self.failure(f"{path}: {message} at t = {t:.6g} s", recorder)
 
     def failure(self, message, recorder):

@@ -64,7 +64,7 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         nonlocal base_nfev, base_njev
         base_nfev, base_njev = stats["nfev"], stats["njev"]
         solver = sksundae.ida.IDA(residual, **options)
-        solver.init_step(t, y, yp)
+        solver.init_step(t, y, runtime.algebraic_rates(t, y, yp))
         stats["restarts"] += 1
         return solver
 
@@ -90,6 +90,9 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
             raise runtime.failure(f"variable-step solver failed near t = {step.t:.6g} s: "
                                   f"{step.message}", recorder)
         t, y, yp = float(step.t), np.array(step.y), np.array(step.yp)
+        if step.status == 2 and _guard_crossed(step, runtime.n_zero_crossings):
+            recorder.add(t, y, yp)
+            runtime.check_guards(t, y, yp, recorder, at_root=True)
         runtime.check_guards(t, y, yp, recorder)
         if step.status == 2:  # zero crossing
             y, yp = runtime.handle_event(t, y, yp, recorder)
@@ -107,3 +110,8 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         recorder.add(t, y, yp)
     recorder.stats.update(stats)
     return recorder
+
+
+def _guard_crossed(step, n_zero_crossings):
+    directions = np.atleast_2d(step.i_events)[-1] if step.i_events is not None else []
+    return any(d > 0 for d in directions[n_zero_crossings:])

@@ -1,0 +1,106 @@
+"""Translational hard stop: free play between two bounds, a stiff damped contact outside."""
+
+import casadi as ca
+
+from drivetrain.core import Choice, Param, TwoPortTranslational, rules
+
+FREE, UPPER, LOWER = 0, 1, -1
+ON_BOUND = 1e-10  # m (relative to the bound when larger than 1 m): "on the bound"
+
+
+class TranslationalHardStop(TwoPortTranslational):
+    """Double-sided hard stop between R and C.
+
+    x is the relative position R minus C plus ``initial_relative_position`` (dx/dt = v =
+    v_R - v_C); the bounds apply to x.  Between ``lower_bound`` and ``upper_bound`` the ports
+    move freely and f = 0.  Outside, with penetration p = x - upper (> 0) or p = x - lower
+    (< 0), stiffness k and damping d:
+
+    - ``spring_damper``: f = k p + d v while in contact (the damping part may pull at
+      separation);
+    - ``no_pull``: f = k p + clip(d v, -|k p|, |k p|): the damping part never exceeds the
+      spring part in magnitude, so f never pulls the bodies together and is zero at
+      separation.
+
+    f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
+    region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
+    that changes only at events: zero crossings of x - upper and x - lower stop the integrator
+    and ``transition`` decides the region from x (from the direction of v when x lies on a
+    bound).  A stop may start in contact, and a far-away bound makes it one-sided.  Stored
+    energy k p^2 / 2 in contact; the damping part's power is dissipated.
+    """
+
+    library = "foundation/translational"
+    with_displacement = True
+    displacement_start = "initial_relative_position"
+    parameters = (
+        Param("upper_bound", 0.1, "m", "Upper bound"),
+        Param("lower_bound", -0.1, "m", "Lower bound"),
+        Param("contact_stiffness", 1e6, "N/m", "Contact stiffness", rule=rules.nonnegative()),
+        Param("contact_damping", 0.1, "N/(m/s)", "Contact damping", rule=rules.nonnegative()),
+        Choice("contact_law", ("spring_damper", "no_pull"), "Contact law",
+               default="spring_damper"),
+        Param("initial_relative_position", 0.0, "m", "Initial relative position"),
+    )
+
+    def validate(self):
+        upper, lower = self.values["upper_bound"], self.values["lower_bound"]
+        if not upper > lower:
+            raise self.error(f"Upper bound must be greater than the lower bound ({lower:g} m), "
+                             f"got {upper:g} m", "upper_bound")
+
+    def relation(self, b, v, f, x):
+        p = b.p
+        k, d = p.contact_stiffness, p.contact_damping
+        mode = b.mode("mode", initial=FREE,
+                      labels={FREE: "free", UPPER: "upper contact", LOWER: "lower contact"})
+        pen_upper = x - p.upper_bound
+        pen_lower = x - p.lower_bound
+        if b.option("contact_law") == "no_pull":
+            # only the penetrating side counts, and damping is capped by the spring part
+            pen_upper = ca.fmax(pen_upper, 0.0)
+            pen_lower = ca.fmin(pen_lower, 0.0)
+            spring_upper, spring_lower = k * pen_upper, k * pen_lower
+            damping_upper = ca.fmin(ca.fmax(d * v, -spring_upper), spring_upper)
+            damping_lower = ca.fmin(ca.fmax(d * v, spring_lower), -spring_lower)
+        else:
+            spring_upper, spring_lower = k * pen_upper, k * pen_lower
+            damping_upper = damping_lower = d * v
+
+        def by_region(upper, lower):
+            return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
+
+        b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
+        b.zero_crossing(x - p.upper_bound, "upper bound")
+        b.zero_crossing(x - p.lower_bound, "lower bound")
+        b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
+                                  0.5 * k * pen_lower * pen_lower),
+                 dissipated=by_region(damping_upper * v, damping_lower * v))
+
+    def transition(self, state):
+        x, v = state["x"], state["v"]
+        upper = self.values["upper_bound"]
+        lower = self.values["lower_bound"]
+        current = int(state.mode("mode"))
+        new = _region(x, v, upper, lower, current)
+        return {"mode": new} if new != current else None
+
+
+def _region(x, v, upper, lower, current):
+    """The contact region for position x and velocity v.
+
+    Away from the bounds the position decides.  On a bound (within a rounding tolerance, as
+    after an event located by the integrator) the direction of motion decides: moving outwards
+    is contact, moving inwards is free, standing still keeps the current region."""
+    for bound, region, outward in ((upper, UPPER, 1.0), (lower, LOWER, -1.0)):
+        if abs(x - bound) <= ON_BOUND * max(1.0, abs(bound)):
+            if v * outward > 0.0:
+                return region
+            if v * outward < 0.0:
+                return FREE
+            return current if current in (region, FREE) else FREE
+    if x > upper:
+        return UPPER
+    if x < lower:
+        return LOWER
+    return FREE
