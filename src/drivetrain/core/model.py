@@ -13,6 +13,8 @@
 import math
 import numbers
 
+import numpy as np
+
 from ..errors import ModelError
 from .network import Network, flatten
 
@@ -94,6 +96,19 @@ class Model(Network):
         flat = self.flatten()
         runtime = Runtime(compiled, flat, start_time=settings["start_time"])
         recorder = Recorder(runtime, self.log if log is None else log)
+        try:
+            self._run(runtime, recorder, flat, settings)
+        except ModelError:
+            raise
+        except (ArithmeticError, ValueError, FloatingPointError, RuntimeError,
+                np.linalg.LinAlgError) as problem:
+            # a numerical failure inside the equations (e.g. a domain error in plain-Python
+            # mode): report it as a simulation error, keeping what was computed
+            raise runtime.failure(f"simulation of {self.name!r} failed numerically: "
+                                  f"{type(problem).__name__}: {problem}", recorder) from None
+        return recorder.result()
+
+    def _run(self, runtime, recorder, flat, settings):
         runtime.initialize(recorder)
         stop = settings["stop_time"]
         events = set()
@@ -112,7 +127,6 @@ class Model(Network):
             recorder.add(runtime.t0, runtime.y, runtime.yp)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
                       settings["nonlinear_iterations"], settings["output_interval"])
-        return recorder.result()
 
 
 def output_grid(start, stop, interval):

@@ -1,7 +1,7 @@
 """Constant signal source."""
 
-from drivetrain.core import Component, Param, SignalOut, Text
-from drivetrain.library.foundation.signals._source import check_unit, scale
+from drivetrain.core import Component, Param, SignalOut
+from drivetrain.library.foundation.signals._source import emit, unit_parameter
 
 
 class Constant(Component):
@@ -11,12 +11,11 @@ class Constant(Component):
     ports = (SignalOut("out"),)
     parameters = (
         Param("value", 1.0, "1", "Constant value"),
-        Text("unit", "1", "Unit of the value and the output", check=check_unit),
+        unit_parameter("Unit of the value and the output"),
     )
 
     def signal_unit(self, port_name):
         return self.values["unit"]
 
     def build(self, b):
-        factor, offset = scale(self)
-        b.equation(b.port("out").u - (factor * b.p.value + offset))
+        emit(b, self, b.p.value)

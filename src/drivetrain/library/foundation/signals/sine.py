@@ -4,8 +4,8 @@ import math
 
 import casadi as ca
 
-from drivetrain.core import Component, Param, SignalOut, Text
-from drivetrain.library.foundation.signals._source import check_unit
+from drivetrain.core import Component, Param, SignalOut
+from drivetrain.library.foundation.signals._source import emit, unit_parameter
 
 
 class Sine(Component):
@@ -24,21 +24,17 @@ class Sine(Component):
         Param("phase", 0.0, "rad", "Phase"),
         Param("bias", 0.0, "1", "Bias"),
         Param("start_time", 0.0, "s", "Start time"),
-        Text("unit", "1", "Unit of amplitude, bias and output", check=check_unit),
+        unit_parameter("Unit of amplitude, bias and output"),
     )
 
     def signal_unit(self, port_name):
         return self.values["unit"]
 
     def build(self, b):
-        from drivetrain.library.foundation.signals._source import scale
-
-        factor, offset = scale(self)
         elapsed = b.time - b.p.start_time
         wave = b.p.amplitude * ca.sin(2 * math.pi * b.p.frequency * elapsed + b.p.phase)
         before = b.p.amplitude * ca.sin(b.p.phase)
-        value = b.p.bias + ca.if_else(b.time < b.p.start_time, before, wave)
-        b.equation(b.port("out").u - (factor * value + offset))
+        emit(b, self, b.p.bias + ca.if_else(b.time < b.p.start_time, before, wave))
 
     def time_events(self, stop_time):
         start = self.values["start_time"]
