@@ -7,8 +7,8 @@ class IdealForceSensor(Component):
     """A rigid link between R and C that reports the force passing through it.
 
     Kinematics: v_R = v_C.  Forces: f_C = -f_R, and the output F = f_R, the through variable at
-    R (the sign a spring in its place would show as f: positive when the link is stretched).
-    It neither stores, dissipates nor supplies energy.
+    R, i.e. the sign a spring in its place would show as f (a force source pushing R forward
+    against a mass on C reads F > 0).  It neither stores, dissipates nor supplies energy.
     """
 
     library = "foundation/translational"
