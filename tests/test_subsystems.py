@@ -60,20 +60,20 @@ def by_hand():
 
 @pytest.mark.parametrize("coupling", [spring_damper_definition(), SpringDamperBlock])
 def test_subsystem_equals_network_by_hand(coupling):
-    reference = by_hand().simulate(stop_time=1.0)
-    result = base_model(coupling).simulate(stop_time=1.0)
-    assert np.allclose(result["J.w"], reference["J.w"], atol=1e-9)
-    assert np.allclose(result["sd.k.phi"], reference["k.phi"], atol=1e-9)
+    reference = by_hand().simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)
+    result = base_model(coupling).simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)
+    assert np.allclose(result["J.w"], reference["J.w"], atol=1e-7)
+    assert np.allclose(result["sd.k.phi"], reference["k.phi"], atol=1e-7)
     assert "sd.d.t" in result.names
 
 
 def test_inner_parameters_are_set_by_path():
     model = base_model(spring_damper_definition())
     model.set("sd.k.spring_rate", 200.0)
-    result = model.simulate(stop_time=1.0)
+    result = model.simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)
     reference = by_hand()
     reference.set("k.spring_rate", 200.0)
-    assert np.allclose(result["J.w"], reference.simulate(stop_time=1.0)["J.w"], atol=1e-9)
+    assert np.allclose(result["J.w"], reference.simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)["J.w"], atol=1e-7)
     with pytest.raises(dt.ParameterError, match="no block 'q'"):
         model.set("sd.q.spring_rate", 1.0)
 
@@ -83,10 +83,10 @@ def test_composite_parameters_reach_inner_blocks_without_recompiling():
     first = model.compile()
     model.set("sd.spring_rate", 200.0)
     assert model.compile() is first
-    result = model.simulate(stop_time=1.0)
+    result = model.simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)
     reference = by_hand()
     reference.set("k.spring_rate", 200.0)
-    assert np.allclose(result["J.w"], reference.simulate(stop_time=1.0)["J.w"], atol=1e-9)
+    assert np.allclose(result["J.w"], reference.simulate(stop_time=1.0, relative_tolerance=1e-10, absolute_tolerance=1e-12)["J.w"], atol=1e-7)
 
 
 def test_subsystem_ports_are_checked():

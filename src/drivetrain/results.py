@@ -68,6 +68,97 @@ class SimulationResult:
         os.replace(temporary, path)
         return path
 
+    def to_parquet(self, path):
+        """Write the same columns as the CSV to a Parquet file (pyarrow), atomically.
+
+        The unit of every column is kept in the file's schema metadata under
+        ``drivetrain.units`` (a JSON mapping of column name to unit)."""
+        import json
+
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.Table.from_pandas(self.to_dataframe(), preserve_index=False)
+        units = {"time": "s", **{name: self.units[name] for name in self.names}}
+        metadata = dict(table.schema.metadata or {})
+        metadata[b"drivetrain.units"] = json.dumps(units).encode("utf-8")
+        table = table.replace_schema_metadata(metadata)
+        temporary = f"{path}.tmp{os.getpid()}"
+        try:
+            pq.write_table(table, temporary)
+            os.replace(temporary, path)
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+        return path
+
+    def to_mat(self, path):
+        """Write the same columns as the CSV to a MATLAB .mat file, atomically.
+
+        Each column is a column vector; a variable name replaces "." with "__"
+        (``J1.w`` -> ``J1__w``); ``time`` is the time in s."""
+        import scipy.io
+
+        columns = {"time": self.time.reshape(-1, 1)}
+        for name in self.names:
+            columns[name.replace(".", "__")] = np.asarray(self[name], dtype=float).reshape(-1, 1)
+        temporary = f"{path}.tmp{os.getpid()}"
+        try:
+            with open(temporary, "wb") as handle:
+                scipy.io.savemat(handle, columns, do_compression=True, oned_as="column")
+            os.replace(temporary, path)
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+        return path
+
+    def plot(self, *names, path=None):
+        """Plot variables against time, one subplot per unit (the unit labels its y axis).
+
+        With ``path`` the figure is written there (PNG by its suffix, any matplotlib format) with
+        the Agg renderer, so no display is needed, and the path is returned; without it the
+        pyplot figure is returned for interactive use.  No names: every logged variable.
+        """
+        names = list(names) or list(self.names)
+        for name in names:
+            self[name]  # KeyError naming the closest logged variables
+        groups = {}
+        for name in names:
+            groups.setdefault(self.units.get(name, "1"), []).append(name)
+        rows = max(1, len(groups))
+        size = (8.0, 1.0 + 2.4 * rows)
+        if path is not None:
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+
+            figure = Figure(figsize=size)
+            FigureCanvasAgg(figure)
+            axes = figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+        else:
+            import matplotlib.pyplot as plt
+
+            figure, axes = plt.subplots(rows, 1, sharex=True, squeeze=False, figsize=size)
+            axes = axes[:, 0]
+        for ax, (unit, members) in zip(axes, groups.items()):
+            for name in members:
+                ax.plot(self.time, self[name], label=name)
+            ax.set_ylabel(f"[{unit}]")
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize="small")
+        axes[-1].set_xlabel("time [s]")
+        figure.tight_layout()
+        if path is None:
+            return figure
+        suffix = os.path.splitext(str(path))[1].lstrip(".").lower() or "png"
+        temporary = f"{path}.tmp{os.getpid()}"
+        try:
+            figure.savefig(temporary, format=suffix, dpi=110)
+            os.replace(temporary, path)
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+        return path
+
     def energy_balance(self):
         """Energy bookkeeping over time (J).
 
@@ -100,8 +191,9 @@ def select_columns(observables, log):
 class Recorder:
     """Collects solver states; turns them into a SimulationResult on demand."""
 
-    def __init__(self, runtime, log="all"):
+    def __init__(self, runtime, log="all", progress=None):
         self.runtime = runtime
+        self.progress = progress
         self.columns = select_columns(runtime.compiled.observables, log)
         self.times, self.ys, self.yps, self.ms = [], [], [], []
         self.steps = 0
@@ -115,6 +207,8 @@ class Recorder:
         self.ys.append(np.array(y, dtype=float))
         self.yps.append(np.array(yp, dtype=float))
         self.ms.append(self.runtime.m.copy())
+        if self.progress is not None:
+            self.progress(t)
 
     def add_block(self, times, ys, yps):
         for t, y, yp in zip(times, ys, yps):

@@ -48,9 +48,17 @@ def si_factor(unit_text, where="unit"):
 def _si_factor(unit_text, where):
     unit = parse_unit(unit_text, where)
     ureg = registry()
-    zero = ureg.Quantity(0.0, unit).to_base_units()
-    one = ureg.Quantity(1.0, unit).to_base_units()
-    return float(one.magnitude - zero.magnitude), float(zero.magnitude)
+    try:
+        zero = ureg.Quantity(0.0, unit).to_base_units()
+        one = ureg.Quantity(1.0, unit).to_base_units()
+        factor, offset = float(one.magnitude - zero.magnitude), float(zero.magnitude)
+    except (OverflowError, ZeroDivisionError, ValueError) as problem:
+        raise ParameterError(f"{where}: unit {unit_text!r} cannot be converted to SI "
+                             f"({problem})") from None
+    if not (math.isfinite(factor) and math.isfinite(offset)) or factor == 0.0:
+        raise ParameterError(f"{where}: unit {unit_text!r} cannot be converted to SI "
+                             "(its factor overflows)")
+    return factor, offset
 
 
 def same_dimension(unit_a, unit_b, where="unit"):
@@ -60,7 +68,10 @@ def same_dimension(unit_a, unit_b, where="unit"):
 def _check_number(value, where):
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{where}: expected a number, got {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ParameterError(f"{where}: {value!r} is too large") from None
     if not math.isfinite(value):
         raise ParameterError(f"{where}: expected a finite number, got {value!r}")
     return value

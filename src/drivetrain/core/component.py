@@ -21,7 +21,7 @@ import re
 from ..errors import ParameterError
 from .parameters import hidden_by
 
-NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")  # used with fullmatch
 
 
 class Component:
@@ -29,7 +29,7 @@ class Component:
     ports = ()
     parameters = ()
 
-    def __init__(self, name="", **values):
+    def __init__(self, name="", /, **values):
         self.name = name
         self.values = {}
         self.explicit = set()

@@ -86,8 +86,11 @@ class Model(Network):
             settings[key] = value
         return validate_settings(settings)
 
-    def simulate(self, log=None, **overrides):
-        """Simulate; keyword arguments override the simulation settings."""
+    def simulate(self, log=None, progress=None, **overrides):
+        """Simulate; keyword arguments override the simulation settings.
+
+        ``log``: "all" or a list of name patterns; ``progress``: called with each recorded time.
+        """
         from ..results import Recorder
         from ..solve.runtime import Runtime
 
@@ -95,7 +98,7 @@ class Model(Network):
         compiled = self.compile()
         flat = self.flatten()
         runtime = Runtime(compiled, flat, start_time=settings["start_time"])
-        recorder = Recorder(runtime, self.log if log is None else log)
+        recorder = Recorder(runtime, self.log if log is None else log, progress=progress)
         try:
             self._run(runtime, recorder, flat, settings)
         except ModelError:
@@ -137,11 +140,18 @@ def output_grid(start, stop, interval):
     return grid
 
 
+def _finite(value):
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an integer too large for a float
+        return False
+
+
 def _positive(settings, key, allow_none=False):
     value = settings[key]
     if value is None and allow_none:
         return
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) \
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not _finite(value) \
             or value <= 0:
         raise ModelError(f"simulation: {key} must be a number greater than zero, got {value!r}")
     settings[key] = float(value)
@@ -159,7 +169,7 @@ def validate_settings(settings):
     for key in ("max_step", "output_interval"):
         _positive(settings, key, allow_none=True)
     start = settings["start_time"]
-    if isinstance(start, bool) or not isinstance(start, numbers.Real) or not math.isfinite(start):
+    if isinstance(start, bool) or not isinstance(start, numbers.Real) or not _finite(start):
         raise ModelError(f"simulation: start_time must be a number, got {start!r}")
     if settings["stop_time"] <= start:
         raise ModelError(f"simulation: stop_time ({settings['stop_time']:g} s) must be after "

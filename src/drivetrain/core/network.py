@@ -19,9 +19,9 @@ class Network:
         self.exposed = {}
 
     # ---- building ------------------------------------------------------------------------
-    def add(self, name, block_type, **values):
+    def add(self, name, block_type, /, **values):
         """Add a block; ``block_type`` is a type name, a Component class or a subsystem."""
-        if not isinstance(name, str) or not NAME_PATTERN.match(name):
+        if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
             raise ModelError(f"{self.name}: block name {name!r} is not valid; use letters, digits "
                              "and _ , not starting with a digit")
         if name in self.blocks:
@@ -50,17 +50,17 @@ class Network:
     def expose(self, port_name, *inner):
         """Make inner ports available as this subsystem's port ``port_name``."""
         for port in inner:
-            self._check_port(port)
+            self._check_port(port, "exposed port")
         self.exposed.setdefault(port_name, []).extend(inner)
 
-    def _check_port(self, text):
+    def _check_port(self, text, what="connection"):
         if not isinstance(text, str) or "." not in text:
             raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got {text!r}")
         block_name, port = text.split(".", 1)
         if block_name not in self.blocks:
             close = difflib.get_close_matches(block_name, list(self.blocks), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConnectionError(f"{self.name}: connection {text!r} names unknown block "
+            raise ConnectionError(f"{self.name}: {what} {text!r} names unknown block "
                                   f"{block_name!r}{hint}")
         names = port_names(self.blocks[block_name])
         if port not in names:

@@ -1,0 +1,82 @@
+"""Bundled example models: the reference cases as model files.
+
+    drivetrain examples --list
+    drivetrain examples Oscillator --out oscillator.csv
+    python -m drivetrain.examples.oscillator
+
+Each example is a YAML file next to this module; ``path(name)`` gives its location (copy it to
+start a model of your own).  An example whose blocks the library does not have yet is listed as
+not available, and ``missing_blocks(name)`` names what it needs.
+"""
+
+import difflib
+import pathlib
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+DESCRIPTIONS = {
+    "Oscillator": "two translational masses on springs driven at resonance by sine forces, "
+                  "the second one damped",
+    "First": "sine torque on a motor inertia, ideal gear (ratio 10), spring to a load inertia, "
+             "damper to the housing",
+    "CoupledClutches": "four inertias coupled by three friction clutches that engage at 0, 0.4 "
+                       "and 0.9 s and lock and unlock",
+}
+
+
+def names():
+    """Example names, in the order of the descriptions, then any other bundled file."""
+    found = sorted(p.stem for p in HERE.glob("*.yaml"))
+    return [n for n in DESCRIPTIONS if n in found] + [n for n in found if n not in DESCRIPTIONS]
+
+
+def resolve(name):
+    """The example's exact name (case-insensitive match); LookupError with close names."""
+    known = names()
+    if name in known:
+        return name
+    lowered = {n.lower(): n for n in known}
+    if name.lower() in lowered:
+        return lowered[name.lower()]
+    close = difflib.get_close_matches(name, known, n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise LookupError(f"unknown example {name!r}{hint}; examples: {', '.join(known)}")
+
+
+def path(name):
+    """Path of the example's model file."""
+    return HERE / f"{resolve(name)}.yaml"
+
+
+def description(name):
+    """One line about the example (its first comment line when it has no description here)."""
+    name = resolve(name)
+    if name in DESCRIPTIONS:
+        return DESCRIPTIONS[name]
+    for line in path(name).read_text(encoding="utf-8").splitlines():
+        if line.startswith("#"):
+            return line.lstrip("# ").strip()
+    return ""
+
+
+def block_types(name):
+    """The library block types the example uses (subsystem names left out)."""
+    from ..modelfile import read_document
+
+    data = read_document(path(name))
+    subsystems = data.get("subsystems") or {}
+    sections = [data.get("blocks") or {}] + [s.get("blocks") or {} for s in subsystems.values()
+                                             if isinstance(s, dict)]
+    types = set()
+    for blocks in sections:
+        for block in blocks.values():
+            if isinstance(block, dict) and isinstance(block.get("type"), str):
+                types.add(block["type"])
+    return types - set(subsystems)
+
+
+def missing_blocks(name):
+    """Block types the example needs that the library does not have (yet), sorted."""
+    from ..library import catalog
+
+    return sorted(block_types(name) - set(catalog.entries()))
