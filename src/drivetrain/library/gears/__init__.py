@@ -1,0 +1,1 @@
+"""Gears: fixed-ratio couplings of shafts, with optional meshing and viscous losses."""

@@ -1,0 +1,40 @@
+"""Meshing and viscous losses shared by the gear blocks.
+
+A mesh couples two wheel velocities u1, u2 (absolute, or relative to a carrier) by the ideal
+constraint ``c1*u1 + c2*u2 = 0``; its reaction ``lam`` gives the ideal torques ``c1*lam`` and
+``c2*lam`` at the wheels (the transpose of the constraint, so the ideal mesh conserves power).
+Torques here are in our through-variable convention: what the network applies to the gear at
+that wheel, so ``t*u`` is the power entering the gear there.
+
+With losses, power still flows through the mesh, but the side it flows out of receives only the
+fraction eta of it (our reading of the reference: efficiency means P_out = eta * P_in in the
+direction of power flow, forward and reverse; see MODEL_FORMAT.md, "Clarifications").  Power
+enters at wheel 1 (forward flow) when ``c1*lam*u1 > 0``; then the torque on wheel 2 is scaled by
+the forward efficiency, otherwise the torque on wheel 1 by the reverse efficiency.
+
+Near standstill the loss fades out smoothly: the efficiency used is
+``1 - (1 - eta) * tanh(4*|speed| / threshold)``, so it is eta well above the threshold and tends
+to one at rest.  A negative reverse efficiency (self-locking) makes the mesh hold a back-driving
+load: the regularised efficiency crosses zero at a speed below the threshold, where the load
+finds its equilibrium instead of driving the gear.
+"""
+
+import casadi as ca
+
+
+def regularised(efficiency, speed, threshold):
+    """The efficiency applied at ``speed``: tends to 1 at rest, to ``efficiency`` above the
+    threshold."""
+    return 1 - (1 - efficiency) * ca.tanh(4 * ca.fabs(speed) / threshold)
+
+
+def mesh_torques(lam, c1, u1, c2, u2, forward, reverse, speed, threshold):
+    """Torques (t1, t2) at the two wheels of a lossy mesh with reaction ``lam``.
+
+    ``forward``/``reverse`` are the efficiencies for power entering at wheel 1 / wheel 2;
+    ``speed`` is the velocity whose magnitude regularises the loss near standstill."""
+    power_in_at_1 = c1 * lam * u1
+    forward_flow = power_in_at_1 >= 0
+    t1 = c1 * lam * ca.if_else(forward_flow, 1.0, regularised(reverse, speed, threshold))
+    t2 = c2 * lam * ca.if_else(forward_flow, regularised(forward, speed, threshold), 1.0)
+    return t1, t2

@@ -1,0 +1,1 @@
+"""Planetary gear subcomponents: single meshes referred to a carrier."""

@@ -1,0 +1,1 @@
+"""Gears that couple rotation and translation."""
