@@ -185,8 +185,10 @@ class Runtime:
                 return y, yp
             for index, path, name, old, new in changes:
                 self.m[index] = new
-                self.events.append((t, path, f"{name} {_label(self.compiled, index, old)} -> "
-                                             f"{_label(self.compiled, index, new)}"))
+                _, _, _, log, labels = self.compiled.modes[index]
+                if log or labels:  # internal flags change silently
+                    self.events.append((t, path, f"{name} {_label(self.compiled, index, old)}"
+                                                 f" -> {_label(self.compiled, index, new)}"))
                 history.append(path)
             y, yp = self.project(t, y, yp)
             initial = False

@@ -8,6 +8,7 @@ state is made consistent again and the integrator restarts from it.
 import numpy as np
 
 SPARSE_LIMIT = 120
+_CLOSE = 1e-11  # relative time below which two instants are the same to the integrator
 
 
 def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_times, time_events):
@@ -75,13 +76,16 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
     grid = [x for x in output_times if x > t]
     pending_events = sorted(x for x in set(time_events) if t < x <= stop_time)
     grid_index = 0
-    while t < stop_time * (1 - 1e-15) - 1e-300:
+    while stop_time - t > _CLOSE * max(1.0, abs(stop_time)):
+        # output times closer to t than IDA can step are covered by the row just recorded
+        while grid_index < len(grid) and grid[grid_index] - t <= _CLOSE * max(1.0, abs(t)):
+            grid_index += 1
         next_event = pending_events[0] if pending_events else stop_time
         target = grid[grid_index] if grid_index < len(grid) else stop_time
         target = min(target, next_event)
         try:
             step = solver.step(target, tstop=next_event)
-        except RuntimeError as problem:
+        except (RuntimeError, KeyError) as problem:
             raise runtime.failure(f"variable-step solver failed near t = {t:.6g} s: {problem}",
                                   recorder) from None
         stats["nfev"] = base_nfev + (step.nfev or 0)  # IDA counts since its last start

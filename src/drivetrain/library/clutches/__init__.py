@@ -1,0 +1,1 @@
+"""Clutches: friction clutches and synchronizers with locking (stick-slip) friction."""

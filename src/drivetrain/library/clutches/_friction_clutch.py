@@ -1,0 +1,154 @@
+"""The friction-clutch state machine that every locking-friction block shares.
+
+Ports B (base) and F (follower).  Slip ``w = w_F - w_B``; ``t`` is the torque passed from B to F
+(positive when it accelerates F forward), so the through variables are ``t_B = t`` and
+``t_F = -t``.  A subclass supplies, through ``friction(b, w)``, four expressions: the kinetic
+(contact) friction torque magnitude tau_K >= 0, the static limits tau_S+ > 0 > tau_S-, the
+viscous drag torque and an engagement margin (> 0 when the clutch can lock: tau_K > 0, or
+pressure above threshold).
+
+The discrete ``state``: +1 slipping forward (w > 0), 0 locked, -1 slipping in reverse, and 2
+"initial unlocked" (slipping with no direction yet, only before the decision at the start).  The
+mode signal M (the reference's table) is the state, with 0 for initial unlocked.  While slipping,
+t = -state * tau_K - drag: the friction opposes the slip.  While locked, the velocity constraint
+w = 0 holds (its differentiated form in the equations, the velocity form by projection when the
+clutch locks) and t is its reaction.
+
+Transitions, decided on one consistent state at each event (``transition``):
+
+- locking needs engagement and either |w| <= velocity tolerance (entering the band from outside)
+  or a sign change of w while slipping; a sign change without engagement keeps slipping, with M
+  following the sign of the slip;
+- a locked clutch stays locked while tau_S- < t < tau_S+; outside it breaks away in the
+  direction the torque demands (t above tau_S+: the follower lags, reverse; below tau_S-:
+  forward), and returns to locked if the relative acceleration then points the other way;
+- just after a break-away the slip is inside the band: no lock test until it leaves the band
+  (flag ``breakaway``), except the acceleration check above;
+- initial state ``unlocked`` decides locked / forward / reverse at the start; ``locked`` starts
+  locked with no test.
+
+Unidirectional clutches add a one-way clutch in parallel: the slip may not become negative; the
+one-way part locks at zero slip whatever tau_K is and holds any torque that would drive the slip
+negative (it lets go when the torque it carries would push the slip forward).
+"""
+
+import casadi as ca
+
+from drivetrain.core import Component, Rotational
+
+LOCKED, FORWARD, REVERSE, INITIAL = 0, 1, -1, 2
+STATE_LABELS = {LOCKED: "locked", FORWARD: "forward", REVERSE: "reverse",
+                INITIAL: "initial unlocked"}
+
+
+class FrictionClutchBase(Component):
+    """Shared equations and state machine of the friction clutches (not a block itself)."""
+
+    ports = (Rotational("B", "base"), Rotational("F", "follower"))
+    unidirectional = False      # subclasses with a directionality option override is_one_way()
+    mode_port = None            # name of the signal output carrying the mode, if any
+
+    def is_one_way(self):
+        return self.unidirectional
+
+    def starts_locked(self):
+        return self.values.get("initial_state") == "locked"
+
+    def tolerance(self):
+        return self.values["clutch_velocity_tolerance"]
+
+    def friction(self, b, w):
+        """Return (tau_K, tau_S_plus, tau_S_minus, drag, engagement) expressions."""
+        raise TypeError(f"{type(self).__name__} declares no friction")
+
+    def build(self, b):
+        B, F = b.port("B"), b.port("F")
+        w = b.variable("w", "rad/s")
+        b.equation(w - (F.w - B.w))
+        t = b.variable("t", "N*m")
+        b.equation(B.t - t)
+        b.equation(F.t + t)
+        state = b.mode("state", LOCKED if self.starts_locked() else INITIAL, labels=STATE_LABELS,
+                       log=False)
+        b.mode("breakaway", 0, log=False)
+        tau_k, tau_plus, tau_minus, drag, engagement = self.friction(b, w)
+        locked = state == LOCKED
+        direction = ca.if_else(state == INITIAL, 0.0, state)  # the mode signal M
+        slipping_torque = -direction * tau_k - drag
+        b.constraint("lock", F.w - B.w, "N*m", active=locked, otherwise=t - slipping_torque,
+                     reaction=False)
+        tolerance = b.p.clutch_velocity_tolerance
+        b.output("a", b.der(F.w) - b.der(B.w), "rad/s^2", log=False)
+        b.output("tau_k", tau_k, "N*m", log=False)
+        b.output("tau_plus", tau_plus, "N*m", log=False)
+        b.output("tau_minus", tau_minus, "N*m", log=False)
+        b.output("engagement", engagement, "1", log=False)
+        b.output("power_dissipated", ca.if_else(locked, 0.0, -t * w), "W")
+        if self.mode_port:
+            b.equation(b.port(self.mode_port).u - direction)
+        else:
+            b.output("mode", direction, "1")
+        b.zero_crossing(ca.if_else(locked, t - tau_plus, w), "slip sign / upper static limit")
+        b.zero_crossing(ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance),
+                        "velocity band / lower static limit")
+        b.zero_crossing(engagement, "engagement")
+        b.energy(dissipated=ca.if_else(locked, 0.0, -t * w))
+
+    # ---- the state machine -------------------------------------------------------------
+    def transition(self, state):
+        mode = int(state.mode("state"))
+        if mode == INITIAL:
+            return self._initial(state)
+        if mode == LOCKED:
+            return self._when_locked(state)
+        return self._when_slipping(state, mode)
+
+    def _engaged(self, state):
+        return state["engagement"] > 0
+
+    def _initial(self, state):
+        w = state["w"]
+        if self._engaged(state) and abs(w) <= self.tolerance():
+            return {"state": LOCKED}
+        if self.is_one_way() and w <= 0:
+            return {"state": LOCKED}
+        return {"state": _sign(w, state["a"])}
+
+    def _when_locked(self, state):
+        t = state["t"]
+        if self.is_one_way():
+            # the one-way part holds any torque that would make the follower lag (t >= its
+            # friction limit); it lets go when the torque pushes the follower forward
+            if t < state["tau_minus"]:
+                return {"state": FORWARD, "breakaway": 1}
+            return None
+        if state["tau_minus"] < t < state["tau_plus"]:
+            return None
+        return {"state": REVERSE if t >= state["tau_plus"] else FORWARD, "breakaway": 1}
+
+    def _when_slipping(self, state, mode):
+        w, a = state["w"], state["a"]
+        inside = abs(w) <= self.tolerance()
+        engaged = self._engaged(state)
+        if state.mode("breakaway"):
+            if not inside:
+                return {"breakaway": 0}
+            if (engaged or self.is_one_way()) and a * mode < 0:
+                return {"state": LOCKED, "breakaway": 0}
+            return None
+        crossed = w * mode < 0
+        if self.is_one_way() and w <= 0:
+            return {"state": LOCKED}
+        if engaged and (inside or crossed):
+            return {"state": LOCKED}
+        if crossed:
+            return {"state": -mode}
+        return None
+
+
+def _sign(w, a):
+    if w > 0:
+        return FORWARD
+    if w < 0:
+        return REVERSE
+    return REVERSE if a < 0 else FORWARD
