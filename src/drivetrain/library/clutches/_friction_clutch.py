@@ -5,7 +5,8 @@ Ports B (base) and F (follower).  Slip ``w = w_F - w_B``; ``t`` is the torque pa
 ``t_F = -t``.  A subclass supplies, through ``friction(b, w)``, four expressions: the kinetic
 (contact) friction torque magnitude tau_K >= 0, the static limits tau_S+ > 0 > tau_S-, the
 viscous drag torque and an engagement margin (> 0 when the clutch can lock: tau_K > 0, or
-pressure above threshold).
+pressure above threshold).  A clutch that is not engaged holds no static torque: its limits are
+zero then.
 
 The discrete ``state``: +1 slipping forward (w > 0), 0 locked, -1 slipping in reverse, and 2
 "initial unlocked" (slipping with no direction yet, only before the decision at the start).  The
@@ -72,6 +73,9 @@ class FrictionClutchBase(Component):
                        log=False)
         b.mode("breakaway", 0, log=False)
         tau_k, tau_plus, tau_minus, drag, engagement = self.friction(b, w)
+        # a clutch that is not engaged holds no static torque either
+        tau_plus = ca.if_else(engagement > 0, tau_plus, 0.0)
+        tau_minus = ca.if_else(engagement > 0, tau_minus, 0.0)
         locked = state == LOCKED
         direction = ca.if_else(state == INITIAL, 0.0, state)  # the mode signal M
         slipping_torque = -direction * tau_k - drag

@@ -1,0 +1,182 @@
+"""The friction-clutch state machine (Fundamental Friction Clutch): locking, break-away, slip
+reversal, holding without chatter, one-way behaviour and energy, with both solvers."""
+
+import numpy as np
+import pytest
+
+import drivetrain as dt
+
+SOLVERS = [dict(solver="variable"),
+           dict(solver="fixed", fixed_step=1e-3, local_solver="trapezoidal")]
+
+
+def two_inertias(J1=1.0, J2=2.0, w1=10.0, w2=0.0, tolerance=1e-9, **clutch):
+    model = dt.Model("clutch")
+    model.add("J1", "Inertia", inertia=J1, initial_velocity=w1)
+    model.add("J2", "Inertia", inertia=J2, initial_velocity=w2)
+    model.add("c", "FundamentalFrictionClutch", clutch_velocity_tolerance=tolerance, **clutch)
+    model.connect("J1.I", "c.B")
+    model.connect("J2.I", "c.F")
+    return model
+
+
+def signals(model, tK, t_plus=20.0, t_minus=-20.0, tK_step=None):
+    if tK_step is None:
+        model.add("tk", "Constant", value=tK, unit="N*m")
+    else:
+        model.add("tk", "Step", step_time=tK_step, initial_value=0.0, final_value=tK, unit="N*m")
+    model.add("tp", "Constant", value=t_plus, unit="N*m")
+    model.add("tm", "Constant", value=t_minus, unit="N*m")
+    model.connect("tk.out", "c.tK")
+    model.connect("tp.out", "c.t+")
+    model.connect("tm.out", "c.t-")
+    return model
+
+
+def state_changes(result, block="c"):
+    return [e for e in result.events if e[1] == block and e[2].startswith("state")]
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_slip_falls_linearly_and_locks_at_the_predicted_time(settings):
+    model = signals(two_inertias(), tK=5.0, tK_step=0.5)
+    result = model.simulate(stop_time=3.0, **settings)
+    rate = 5.0 * (1 / 1.0 + 1 / 2.0)
+    expected = 0.5 + 10.0 / rate
+    changes = state_changes(result)
+    assert [c[2] for c in changes] == ["state initial unlocked -> reverse",
+                                       "state reverse -> locked"]
+    step = settings.get("fixed_step", 1e-6)
+    assert abs(changes[1][0] - expected) <= step
+    slipping = (result.time > 0.5) & (result.time < expected - 0.01)
+    assert np.allclose(result["c.S"][slipping], -10.0 + rate * (result.time[slipping] - 0.5),
+                       atol=1e-5 if settings["solver"] == "variable" else 1e-2)
+    after = result.time > expected + 0.01
+    assert np.allclose(result["J1.w"][after], result["J2.w"][after], atol=1e-8)
+    assert np.all(result["c.M"][after] == 0)
+    assert np.all(result["c.M"][result.time < expected - 0.01] == -1)
+    # momentum is conserved: J1 w1 + J2 w2 = 10
+    assert result["J1.w"][-1] + 2.0 * result["J2.w"][-1] == pytest.approx(10.0, rel=1e-6)
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_locked_clutch_breaks_away_when_the_torque_reaches_the_static_limit(settings):
+    model = dt.Model("unlock")
+    model.add("J1", "Inertia", inertia=1.0)
+    model.add("J2", "Inertia", inertia=3.0)
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Ramp", slope=10.0, unit="N*m")
+    model.add("c", "FundamentalFrictionClutch", initial_state="locked")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I", "c.B")
+    model.connect("src.C", "g.W")
+    model.connect("J2.I", "c.F")
+    signals(model, tK=4.0, t_plus=6.0, t_minus=-6.0)
+    result = model.simulate(stop_time=2.0, **settings)
+    # locked: the clutch passes T*J2/(J1+J2) = 7.5 t, which reaches 6 at t = 0.8
+    changes = state_changes(result)
+    assert [c[2] for c in changes] == ["state locked -> reverse"]
+    assert abs(changes[0][0] - 0.8) <= settings.get("fixed_step", 1e-6) + 1e-9
+    before = result.time < 0.79
+    assert np.allclose(result["c.t"][before], 7.5 * result.time[before], atol=1e-6)
+    after = result.time > 0.81
+    assert np.allclose(result["c.t"][after], 4.0)  # kinetic torque, the follower lags
+    assert np.all(result["c.M"][after] == -1) and np.all(result["c.S"][after] < 0)
+
+
+def test_held_under_a_sine_torque_no_event_after_locking():
+    model = dt.Model("hold")
+    model.add("J1", "Inertia", inertia=1.0)
+    model.add("J2", "Inertia", inertia=3.0)
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Sine", amplitude=5.0, frequency=1.0, unit="N*m")
+    model.add("c", "FundamentalFrictionClutch", initial_state="locked")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I", "c.B")
+    model.connect("src.C", "g.W")
+    model.connect("J2.I", "c.F")
+    signals(model, tK=4.0, t_plus=6.0, t_minus=-6.0)
+    for settings in SOLVERS:
+        result = model.simulate(stop_time=10.0, **settings)
+        assert result.events == []
+        assert np.max(np.abs(result["c.S"])) < 1e-9
+        assert np.allclose(result["c.t"], 0.75 * 5.0 * np.sin(2 * np.pi * result.time),
+                           atol=1e-6)
+
+
+def reversal_model(tK, limit):
+    """J1 starts slower than J2 and is driven up by a constant torque through zero slip."""
+    model = two_inertias(J1=1.0, J2=1.0, w1=0.0, w2=1.0)
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Constant", value=10.0, unit="N*m")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I")
+    model.connect("src.C", "g.W")
+    return signals(model, tK=tK, t_plus=limit, t_minus=-limit)
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_slip_reversal(settings):
+    # tK = 0: the slip passes zero without locking; M follows the sign of the slip
+    free = reversal_model(0.0, 20.0).simulate(stop_time=0.3, **settings)
+    assert [c[2] for c in state_changes(free)] == ["state initial unlocked -> forward",
+                                                   "state forward -> reverse"]
+    assert free["c.S"][-1] < 0 and free["c.M"][-1] == -1
+    # tK > 0 and the holding torque (5 N*m) inside the limits: it locks at the reversal
+    held = reversal_model(2.0, 20.0).simulate(stop_time=0.5, **settings)
+    assert [c[2] for c in state_changes(held)][-1] == "state forward -> locked"
+    assert abs(held["c.S"][-1]) < 1e-8 and held["c.t"][-1] == pytest.approx(5.0, rel=1e-6)
+    # holding would need 5 N*m but the limit is 3: it slips through into reverse
+    through = reversal_model(2.0, 3.0).simulate(stop_time=0.5, **settings)
+    assert [c[2] for c in state_changes(through)][-2:] == ["state forward -> locked",
+                                                           "state locked -> reverse"]
+    assert through["c.M"][-1] == -1 and through["c.S"][-1] < 0
+
+
+def test_number_of_mode_changes_is_what_the_physics_implies():
+    result = reversal_model(2.0, 3.0).simulate(stop_time=1.0)
+    assert len(state_changes(result)) == 3  # initial decision, lock at reversal, break-away
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_unidirectional_clutch_is_a_ratchet(settings):
+    # no friction (tK = 0): the one-way part carries the load whenever F would lag
+    model = two_inertias(J1=1.0, J2=1.0, w1=0.0, w2=0.0, directionality="unidirectional")
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Sine", amplitude=4.0, frequency=1.0, unit="N*m")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I")
+    model.connect("src.C", "g.W")
+    signals(model, tK=0.0, t_plus=1.0, t_minus=-1.0)
+    result = model.simulate(stop_time=1.0, **settings)
+    drive = result.time < 0.49  # positive torque on the base: it drives the follower
+    assert np.allclose(result["J2.w"][drive], result["J1.w"][drive], atol=1e-6)
+    assert np.all(result["c.M"][drive & (result.time > 0)] == 0)
+    coast = result.time > 0.55  # the base is braked: the follower free-wheels ahead
+    assert np.all(result["c.S"][coast] > 0) and np.all(result["c.M"][coast] == 1)
+    assert np.all(result["c.S"] >= -1e-6)
+    assert result["J2.w"][-1] == pytest.approx(result["J2.w"][drive][-1], abs=0.02)
+
+
+def test_dissipated_power_and_energy_balance_through_lock_and_unlock():
+    model = reversal_model(2.0, 3.0)
+    result = model.simulate(stop_time=1.0, relative_tolerance=1e-9, absolute_tolerance=1e-12)
+    slipping = result["c.M"] != 0
+    expected = np.abs(result["c.S"] * 2.0)
+    assert np.allclose(result["c.power_dissipated"][slipping], expected[slipping], rtol=1e-6)
+    assert np.all(result["c.power_dissipated"][~slipping] == 0)
+    assert result.energy_balance()["relative_closure"] < 1e-6
+
+
+def test_parameter_rules():
+    with pytest.raises(dt.ParameterError, match="clutch_velocity_tolerance"):
+        two_inertias(tolerance=0.0)
+    with pytest.raises(dt.ParameterError, match="did you mean 'unlocked'"):
+        two_inertias(initial_state="unlock")
+    clutch = dt.Model("m").add("c", "FundamentalFrictionClutch")
+    assert clutch.values == {"directionality": "bidirectional",
+                             "clutch_velocity_tolerance": 0.001, "initial_state": "unlocked"}
