@@ -43,9 +43,13 @@ STATE_LABELS = {LOCKED: "locked", FORWARD: "forward", REVERSE: "reverse",
 
 
 class FrictionClutchBase(Component):
-    """Shared equations and state machine of the friction clutches (not a block itself)."""
+    """Shared equations and state machine of the friction clutches (not a block itself).
+
+    Rotational by default; a translational block sets ``ports`` to two Translational ports and
+    ``across, through = "v", "f"`` (slip ``w`` is then in m/s and ``t`` in N)."""
 
     ports = (Rotational("B", "base"), Rotational("F", "follower"))
+    across, through = "w", "t"
     unidirectional = False      # subclasses with a directionality option override is_one_way()
     mode_port = None            # name of the signal output carrying the mode, if any
 
@@ -58,17 +62,23 @@ class FrictionClutchBase(Component):
     def tolerance(self):
         return self.values["clutch_velocity_tolerance"]
 
+    def tolerance_symbol(self, b):
+        return b.p.clutch_velocity_tolerance
+
     def friction(self, b, w):
         """Return (tau_K, tau_S_plus, tau_S_minus, drag, engagement) expressions."""
         raise TypeError(f"{type(self).__name__} declares no friction")
 
     def build(self, b):
         B, F = b.port("B"), b.port("F")
-        w = b.variable("w", "rad/s")
-        b.equation(w - (F.w - B.w))
-        t = b.variable("t", "N*m")
-        b.equation(B.t - t)
-        b.equation(F.t + t)
+        domain = self.ports[0].domain
+        speed_unit, force_unit = domain.across_unit, domain.through_unit
+        w_B, w_F = getattr(B, self.across), getattr(F, self.across)
+        w = b.variable(self.across, speed_unit)
+        b.equation(w - (w_F - w_B))
+        t = b.variable(self.through, force_unit)
+        b.equation(getattr(B, self.through) - t)
+        b.equation(getattr(F, self.through) + t)
         state = b.mode("state", LOCKED if self.starts_locked() else INITIAL, labels=STATE_LABELS,
                        log=False)
         b.mode("breakaway", 0, log=False)
@@ -79,13 +89,13 @@ class FrictionClutchBase(Component):
         locked = state == LOCKED
         direction = ca.if_else(state == INITIAL, 0.0, state)  # the mode signal M
         slipping_torque = -direction * tau_k - drag
-        b.constraint("lock", F.w - B.w, "N*m", active=locked, otherwise=t - slipping_torque,
+        b.constraint("lock", w_F - w_B, force_unit, active=locked, otherwise=t - slipping_torque,
                      reaction=False)
-        tolerance = b.p.clutch_velocity_tolerance
-        b.output("a", b.der(F.w) - b.der(B.w), "rad/s^2", log=False)
-        b.output("tau_k", tau_k, "N*m", log=False)
-        b.output("tau_plus", tau_plus, "N*m", log=False)
-        b.output("tau_minus", tau_minus, "N*m", log=False)
+        tolerance = self.tolerance_symbol(b)
+        b.output("a", b.der(w_F) - b.der(w_B), f"({speed_unit})/s", log=False)
+        b.output("tau_k", tau_k, force_unit, log=False)
+        b.output("tau_plus", tau_plus, force_unit, log=False)
+        b.output("tau_minus", tau_minus, force_unit, log=False)
         b.output("engagement", engagement, "1", log=False)
         b.output("power_dissipated", ca.if_else(locked, 0.0, -t * w), "W")
         if self.mode_port:
@@ -111,7 +121,7 @@ class FrictionClutchBase(Component):
         return state["engagement"] > 0
 
     def _initial(self, state):
-        w = state["w"]
+        w = state[self.across]
         if self._engaged(state) and abs(w) <= self.tolerance():
             return {"state": LOCKED}
         if self.is_one_way() and w <= 0:
@@ -119,7 +129,7 @@ class FrictionClutchBase(Component):
         return {"state": _sign(w, state["a"])}
 
     def _when_locked(self, state):
-        t = state["t"]
+        t = state[self.through]
         if self.is_one_way():
             # the one-way part holds any torque that would make the follower lag (t >= its
             # friction limit); it lets go when the torque pushes the follower forward
@@ -131,7 +141,7 @@ class FrictionClutchBase(Component):
         return {"state": REVERSE if t >= state["tau_plus"] else FORWARD, "breakaway": 1}
 
     def _when_slipping(self, state, mode):
-        w, a = state["w"], state["a"]
+        w, a = state[self.across], state["a"]
         inside = abs(w) <= self.tolerance()
         engaged = self._engaged(state)
         if state.mode("breakaway"):
