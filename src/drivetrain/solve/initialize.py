@@ -110,7 +110,12 @@ def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations
                     np.concatenate(s_vals) if s_vals else np.zeros(0), count, nu)
         H = S.T @ S
         gradient = S.T @ svec
-        damping = 1e-10 * (1.0 + _max_abs_diag(H))
+        # a small weight on the differential unknowns, for states that nothing else weighs, and
+        # a far smaller one on the free unknowns (algebraics, derivatives), so that it never
+        # trades noticeably against the states
+        scale = 1.0 + _max_abs_diag(H)
+        damping = np.full(nu, 1e-16 * scale)
+        damping[diff] = 1e-10 * scale
         step = _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows)
         if step is None or not np.all(np.isfinite(step)):
             raise _diagnose(runtime, t, y, yp, problem)
@@ -149,7 +154,7 @@ def _matrix(rows, cols, vals, m, n):
 def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
     import scipy.sparse as sp
 
-    K = sp.bmat([[H + damping * sp.identity(nu), C.T], [C, None]], format="csc")
+    K = sp.bmat([[H + sp.diags(damping), C.T], [C, None]], format="csc")
     rhs = -np.concatenate([gradient, cvec])
     if nu + m_rows <= DENSE_LIMIT:
         dense = K.toarray()
@@ -157,7 +162,9 @@ def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
             solution = np.linalg.solve(dense, rhs)
         except np.linalg.LinAlgError:
             return None
-        if np.linalg.cond(dense) > 1e15:
+        if not np.all(np.isfinite(solution)):
+            return None
+        if np.max(np.abs(dense @ solution - rhs)) > 1e-6 * (1 + np.max(np.abs(rhs))):
             return None
         return solution
     import scipy.sparse.linalg as spla

@@ -49,7 +49,13 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
     def events(t, y, yp, ev):
         module.roots(t, y, yp, p, m, ev)
 
-    options = dict(rtol=rtol, atol=atol, algebraic_idx=np.flatnonzero(~compiled.differential),
+    # dummy derivatives (accelerations the index reduction made unknowns) follow exactly from the
+    # states; a tight absolute tolerance on them only makes IDA crawl, so they get sqrt(atol)
+    tolerances = np.full(n, float(atol))
+    dummies = np.array([name.startswith("der(") for name in compiled.slot_names], dtype=bool)
+    tolerances[dummies] = max(float(atol), float(np.sqrt(atol)))
+    options = dict(rtol=rtol, atol=tolerances,
+                   algebraic_idx=np.flatnonzero(~compiled.differential),
                    jacfn=jacobian, max_num_steps=100000, max_step=max_step or 0.0)
     if use_sparse:
         options.update(linsolver="sparse", sparsity=pattern)
