@@ -17,8 +17,9 @@ class TranslationalFriction(TwoPortTranslational):
 
     v_St = sqrt(2) v_brk (the Stribeck hump peaks at v = v_brk, where f is close to
     F_brk + c v_brk) and v_Coul = v_brk / 10 (the width of the tanh that smooths the Coulomb
-    step).  f is odd in v and has the sign of v, so its power f * v is all dissipated.  f is the
-    through variable at R (f_C = -f).  The breakaway force may not be below the Coulomb force.
+    step).  f is odd in v and has the sign of v, so its power f * v is all dissipated (logged
+    as ``power_dissipated``).  f is the through variable at R (f_C = -f).  Rules:
+    F_brk >= F_C >= 0, c >= 0, v_brk > 0.
     """
 
     library = "foundation/translational"
@@ -45,9 +46,9 @@ class TranslationalFriction(TwoPortTranslational):
         v_st = math.sqrt(2.0) * p.breakaway_friction_velocity
         v_coul = p.breakaway_friction_velocity / 10.0
         ratio = v / v_st
-        stribeck = (math.sqrt(2.0 * math.e) * (p.breakaway_friction_force - p.coulomb_friction_force)
-                    * ca.exp(-ratio * ratio) * ratio)
+        hump = p.breakaway_friction_force - p.coulomb_friction_force
+        stribeck = math.sqrt(2.0 * math.e) * hump * ca.exp(-ratio * ratio) * ratio
         coulomb = p.coulomb_friction_force * ca.tanh(v / v_coul)
         viscous = p.viscous_friction_coefficient * v
         b.equation(f - (stribeck + coulomb + viscous))
-        b.energy(dissipated=f * v)
+        b.energy(dissipated=b.output("power_dissipated", f * v, "W"))

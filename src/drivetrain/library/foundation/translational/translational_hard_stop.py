@@ -25,9 +25,11 @@ class TranslationalHardStop(TwoPortTranslational):
     f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
     region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
     that changes only at events: zero crossings of x - upper and x - lower stop the integrator
-    and ``transition`` decides the region from x (from the direction of v when x lies on a
-    bound).  A stop may start in contact, and a far-away bound makes it one-sided.  Stored
-    energy k p^2 / 2 in contact; the damping part's power is dissipated.
+    and ``transition`` decides the region from x and the direction of v (contact begins
+    beyond a bound moving outwards and ends inside it moving inwards; at the start the
+    position alone decides, with v breaking the tie on a bound).  A stop may start in
+    contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
+    the damping part's power is dissipated (logged as ``power_dissipated``).
     """
 
     library = "foundation/translational"
@@ -73,34 +75,60 @@ class TranslationalHardStop(TwoPortTranslational):
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
         b.zero_crossing(x - p.upper_bound, "upper bound")
         b.zero_crossing(x - p.lower_bound, "lower bound")
+        dissipated = b.output("power_dissipated",
+                              by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
                                   0.5 * k * pen_lower * pen_lower),
-                 dissipated=by_region(damping_upper * v, damping_lower * v))
+                 dissipated=dissipated)
 
     def transition(self, state):
         x, v = state["x"], state["v"]
         upper = self.values["upper_bound"]
         lower = self.values["lower_bound"]
         current = int(state.mode("mode"))
-        new = _region(x, v, upper, lower, current)
+        if state.initial:
+            new = _initial_region(x, v, upper, lower)
+        else:
+            new = _next_region(x, v, upper, lower, current)
         return {"mode": new} if new != current else None
 
 
-def _region(x, v, upper, lower, current):
-    """The contact region for position x and velocity v.
+def _band(bound):
+    return ON_BOUND * max(1.0, abs(bound))
 
-    Away from the bounds the position decides.  On a bound (within a rounding tolerance, as
-    after an event located by the integrator) the direction of motion decides: moving outwards
-    is contact, moving inwards is free, standing still keeps the current region."""
-    for bound, region, outward in ((upper, UPPER, 1.0), (lower, LOWER, -1.0)):
-        if abs(x - bound) <= ON_BOUND * max(1.0, abs(bound)):
-            if v * outward > 0.0:
-                return region
-            if v * outward < 0.0:
-                return FREE
-            return current if current in (region, FREE) else FREE
-    if x > upper:
+
+def _on(x, bound):
+    return abs(x - bound) <= _band(bound)
+
+
+def _initial_region(x, v, upper, lower):
+    """At the start the position decides; on a bound, the direction of motion does."""
+    if x > upper or (_on(x, upper) and v > 0.0):
         return UPPER
-    if x < lower:
+    if x < lower or (_on(x, lower) and v < 0.0):
+        return LOWER
+    return FREE
+
+
+def _next_region(x, v, upper, lower, current):
+    """The region after an event: a contact begins when the body is beyond a bound (or on it)
+    and moving outwards, and ends when it is back on the bound or inside and not moving
+    outwards.
+
+    The velocity condition gives the rule a hysteresis that the event handling needs: the
+    state is made consistent after each mode change, and that projection may move x by a
+    small amount back across the bound that was just crossed; deciding on position alone
+    would then switch the mode straight back, and the same crossing would recur."""
+    if current == UPPER:
+        if v > 0.0 or x > upper + _band(upper) or (v == 0.0 and _on(x, upper)):
+            return UPPER
+        return LOWER if x < lower and v < 0.0 else FREE
+    if current == LOWER:
+        if v < 0.0 or x < lower - _band(lower) or (v == 0.0 and _on(x, lower)):
+            return LOWER
+        return UPPER if x > upper and v > 0.0 else FREE
+    if (x > upper and v >= 0.0) or (_on(x, upper) and v > 0.0):
+        return UPPER
+    if (x < lower and v <= 0.0) or (_on(x, lower) and v < 0.0):
         return LOWER
     return FREE
