@@ -177,3 +177,35 @@ def read_two_columns(text, where):
     if not first:
         raise ParameterError(f"{where}: {text!r} holds no rows of numbers")
     return tuple(first), tuple(second)
+
+
+# ---- a complete one-dimensional table ---------------------------------------------------------
+def table_parameters(x, y, interpolation, extrapolation, prefix=""):
+    """The derived parameters of a 1-D table (breakpoints, segment coefficients, end values and
+    end slopes), keyed with ``prefix``; ``table_value`` evaluates them."""
+    x, y = as_tuple(x), as_tuple(y)
+    if interpolation == "linear":
+        coefficients = linear_coefficients(x, y)
+    else:
+        slopes = pchip_slopes(x, y) if interpolation == "cubic" else spline_slopes(x, y)
+        coefficients = hermite_coefficients(x, y, slopes)
+    _, delta = secants(x, y)
+    hold = extrapolation == "from_last_point"
+    derived = {"x": x, "y_first": y[0], "y_last": y[-1],
+               "slope_first": 0.0 if hold else float(delta[0]),
+               "slope_last": 0.0 if hold else float(delta[-1])}
+    for k, c in enumerate(coefficients):
+        derived[f"c{k}"] = as_tuple(c)
+    return {prefix + key: value for key, value in derived.items()}
+
+
+def table_value(u, derived, interpolation, prefix=""):
+    """The table of ``table_parameters`` at ``u``; ``derived(name)`` gives a derived symbol
+    (``Builder.derived``).  Outside the breakpoints: the end value plus the end slope."""
+    x = derived(prefix + "x")
+    n = x.shape[0]
+    count = 2 if interpolation == "linear" else 4
+    inside = segment_chain(u, x, [derived(f"{prefix}c{k}") for k in range(count)])
+    below = derived(prefix + "y_first") + derived(prefix + "slope_first") * (u - x[0])
+    above = derived(prefix + "y_last") + derived(prefix + "slope_last") * (u - x[n - 1])
+    return ca.if_else(u < x[0], below, ca.if_else(u > x[n - 1], above, inside))

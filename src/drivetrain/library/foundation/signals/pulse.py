@@ -11,18 +11,21 @@ from drivetrain.library.foundation.signals._source import emit, unit_parameter
 # evaluated at the event time (in floating point, by the same operations as the equation) is
 # the value after the edge
 _NUDGE_LIMIT = 64
+# more edges than this up to the stop time is a period that is surely given in the wrong unit
+_MAX_EDGES = 1_000_000
 
 
 class Pulse(Component):
-    """Rectangular pulses: with tau = t - phase_delay and n = floor(tau / period),
+    """out = 0 before phase_delay, then amplitude for the first pulse_width % of each period
+    and 0 for the rest of it.
+
+    With tau = t - phase_delay and n = floor(tau / period):
 
         out = amplitude  if tau >= 0 and tau - n*period < pulse_width/100 * period,
-        out = 0          otherwise,
+        out = 0          otherwise.
 
-    so the output is 0 before phase_delay, then amplitude for the first pulse_width % of each
-    period.  Every edge up to the stop time is a time event; at an edge the value after it
-    applies.  ``unit`` is the unit of the amplitude and of the output, converted to SI on the
-    way out.
+    Every edge up to the stop time is a time event; at an edge the value after it applies.
+    ``unit`` is the unit of the amplitude and of the output, converted to SI on the way out.
     """
 
     library = "foundation/signals"
@@ -78,6 +81,9 @@ class Pulse(Component):
             return ()
         if width >= 1.0:
             return (self._settle(delay, True),) if delay <= stop_time else ()
+        if (stop_time - delay) / period > _MAX_EDGES / 2:
+            raise self.error(f"{period:g} s gives more than {_MAX_EDGES} edges up to the stop "
+                             f"time {stop_time:g} s", "period")
         events = []
         k = 0
         while True:

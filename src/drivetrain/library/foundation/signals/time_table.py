@@ -1,7 +1,9 @@
 """Signal source that interpolates a table of time and values."""
 
-from drivetrain.errors import ParameterError
+import casadi as ca
+
 from drivetrain.core import Choice, Component, Param, SignalOut, Text
+from drivetrain.errors import ParameterError
 from drivetrain.library.foundation.signals._source import scale, unit_parameter
 from drivetrain.library.foundation.signals._tables import (
     as_tuple, hold_chain, linear_coefficients, read_two_columns, segment_chain)
@@ -13,7 +15,8 @@ def _check_file(text, where):
 
 
 class TimeTable(Component):
-    """out(t) from the points (time[i], values[i]):
+    """out(t) interpolates the points (time[i], values[i]), linearly or with a zero-order
+    hold, and holds the end values outside them.
 
     - ``linear``: out = values[i] + (values[i+1] - values[i]) * (t - time[i]) /
       (time[i+1] - time[i]) for time[i] <= t < time[i+1];
@@ -99,8 +102,6 @@ class TimeTable(Component):
 
     # ---- equations --------------------------------------------------------------------------
     def build(self, b):
-        import casadi as ca
-
         t = b.time
         time, values = b.derived("time"), b.derived("values")
         n = time.shape[0]
