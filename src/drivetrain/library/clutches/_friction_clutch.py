@@ -19,7 +19,7 @@ Transitions, decided on one consistent state at each event (``transition``):
 
 - locking needs engagement and either |w| <= velocity tolerance (entering the band from outside)
   or a sign change of w while slipping; a sign change without engagement keeps slipping, with M
-  following the sign of the slip;
+  following the sign of the slip once it is beyond the band (a hysteresis against round-off);
 - a locked clutch stays locked while tau_S- < t < tau_S+; outside it breaks away in the
   direction the torque demands (t above tau_S+: the follower lags, reverse; below tau_S-:
   forward), and returns to locked if the relative acceleration then points the other way;
@@ -38,6 +38,7 @@ import casadi as ca
 from drivetrain.core import Component, Rotational
 
 LOCKED, FORWARD, REVERSE, INITIAL = 0, 1, -1, 2
+BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events are located
 STATE_LABELS = {LOCKED: "locked", FORWARD: "forward", REVERSE: "reverse",
                 INITIAL: "initial unlocked"}
 
@@ -102,7 +103,12 @@ class FrictionClutchBase(Component):
             b.equation(b.port(self.mode_port).u - direction)
         else:
             b.output("mode", direction, "1")
-        b.zero_crossing(ca.if_else(locked, t - tau_plus, w), "slip sign / upper static limit")
+        # an engaged clutch tests locking when the slip changes sign; a disengaged one only
+        # follows the sign of its slip, once the slip is past the band on the other side (so
+        # that a slip that is zero but for round-off does not make M flicker)
+        reversal = ca.if_else(engagement > 0, w, w + direction * tolerance)
+        b.zero_crossing(ca.if_else(locked, t - tau_plus, reversal),
+                        "slip reversal / upper static limit")
         b.zero_crossing(ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance),
                         "velocity band / lower static limit")
         b.zero_crossing(engagement, "engagement")
@@ -142,10 +148,14 @@ class FrictionClutchBase(Component):
 
     def _when_slipping(self, state, mode):
         w, a = state[self.across], state["a"]
-        inside = abs(w) <= self.tolerance()
+        # events sit on the band's edge: there, the slip counts as inside only while it moves
+        # inwards (entering), not when it is leaving
+        tolerance = self.tolerance()
+        inside = abs(w) < tolerance * (1 - BAND_EDGE) or (
+            abs(w) <= tolerance * (1 + BAND_EDGE) and w * a < 0)
         engaged = self._engaged(state)
         if state.mode("breakaway"):
-            if not inside:
+            if abs(w) >= tolerance * (1 - BAND_EDGE):
                 return {"breakaway": 0}
             if (engaged or self.is_one_way()) and a * mode < 0:
                 return {"state": LOCKED, "breakaway": 0}
@@ -155,7 +165,7 @@ class FrictionClutchBase(Component):
             return {"state": LOCKED}
         if engaged and (inside or crossed):
             return {"state": LOCKED}
-        if crossed:
+        if w * mode <= -self.tolerance() * (1 - 1e-9):
             return {"state": -mode}
         return None
 

@@ -1,0 +1,94 @@
+"""Cone Clutch: friction between two conical surfaces pressed together by a normal force."""
+
+import math
+
+import casadi as ca
+
+from drivetrain.core import Choice, Param, SignalIn, rules
+from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
+from drivetrain.library.clutches._kinetic_coefficient import (
+    KINETIC_COEFFICIENT_PARAMETERS, kinetic_coefficient, kinetic_coefficient_tables,
+    validate_kinetic_coefficient)
+
+# the normal force counts only when it exceeds max(threshold force, this), so that the
+# engagement event function is never identically zero (threshold 0 and N = 0)
+ENGAGED_FORCE = 1e-12  # N
+RIGHT_ANGLE = math.pi / 2 * (1 + 1e-12)  # rad, with room for the round-off of 90 deg
+
+
+class ConeClutch(FrictionClutchBase):
+    """Cone clutch or brake with kinetic and static friction, engaged by the normal force N.
+
+    The cone of half angle alpha carries friction material between the diameters d_i and d_o;
+    its friction acts at the effective torque radius
+
+        r_eff = (d_o^3 - d_i^3) / (3 sin(alpha) (d_o^2 - d_i^2))
+
+    (a flat annulus, alpha = 90 deg, gives the disk clutch's 2/3 (r_o^3 - r_i^3)/(r_o^2 - r_i^2);
+    a narrower cone wedges harder and carries more torque for the same axial force).  The
+    normal force applied is F_N = N while N exceeds the threshold force F_th, and 0 otherwise
+    (so a negative N counts as zero); with it
+
+        tau_K = k_K(|w|) * F_N * r_eff      (kinetic, while slipping; k_K fixed or a table)
+        tau_S = k_S * F_N * r_eff           (static limits +-tau_S while locked)
+
+    Slipping, the torque passed from B to F is t = -M * tau_K: it opposes the slip
+    w = w_F - w_B.  The clutch is engaged (can lock and hold torque) only while N > F_th; it
+    locks when the slip enters the velocity tolerance band (or reverses) and breaks away when
+    the torque it holds leaves [-tau_S, tau_S].  The state machine (locking, break-away, the
+    mode logged as ``mode``: +1 forward, 0 locked, -1 reverse) is FrictionClutchBase's;
+    dissipated power |w * tau_K| while slipping, zero while locked.
+
+    The Cone Clutch page gives no ranges for the geometry; the ones checked here are those its
+    cone-clutch tab in the Synchronizer states: both diameters positive, the minimum diameter
+    smaller than the maximum, 0 < alpha <= 90 deg.  The page has no de-rating factor, number of
+    surfaces or viscous drag, so neither has the block.
+    """
+
+    library = "clutches"
+    ports = FrictionClutchBase.ports + (SignalIn("N", "N", "normal force (>= 0)"),)
+    parameters = (
+        Param("contact_surface_maximum_diameter", 150.0, "mm", "Contact surface maximum diameter",
+              rule=rules.positive()),
+        Param("contact_surface_minimum_diameter", 100.0, "mm", "Contact surface minimum diameter",
+              rule=rules.positive()),
+        Param("cone_half_angle", 12.0, "deg", "Cone half angle",
+              rule=rules.Rule(lambda x: 0.0 < x <= RIGHT_ANGLE,
+                              "must be greater than zero and at most 90 deg")),
+    ) + KINETIC_COEFFICIENT_PARAMETERS + (
+        Param("static_friction_coefficient", 0.35, "1", "Static friction coefficient",
+              rule=rules.positive()),
+        Param("velocity_tolerance", 0.001, "rad/s", "Velocity tolerance", rule=rules.positive()),
+        Param("threshold_force", 1.0, "N", "Threshold force", rule=rules.nonnegative()),
+        Choice("initial_state", ("unlocked", "locked"), "Initial state"),
+    )
+
+    def tolerance(self):
+        return self.values["velocity_tolerance"]
+
+    def tolerance_symbol(self, b):
+        return b.p.velocity_tolerance
+
+    def validate(self):
+        maximum = self.values["contact_surface_maximum_diameter"]
+        minimum = self.values["contact_surface_minimum_diameter"]
+        if not minimum < maximum:
+            raise self.error(f"must be smaller than the contact surface maximum diameter "
+                             f"({maximum * 1e3:g} mm), got {minimum * 1e3:g} mm",
+                             "contact_surface_minimum_diameter")
+        validate_kinetic_coefficient(self, self.values["static_friction_coefficient"],
+                                     "static_friction_coefficient")
+
+    def derived_parameters(self):
+        return kinetic_coefficient_tables(self)
+
+    def friction(self, b, w):
+        p = b.p
+        d_o, d_i = p.contact_surface_maximum_diameter, p.contact_surface_minimum_diameter
+        radius = (d_o ** 3 - d_i ** 3) / (3.0 * ca.sin(p.cone_half_angle) * (d_o ** 2 - d_i ** 2))
+        signal = b.port("N").u
+        margin = signal - ca.fmax(p.threshold_force, ENGAGED_FORCE)
+        normal = ca.if_else(margin > 0, signal, 0.0)
+        tau_k = kinetic_coefficient(self, b, w) * normal * radius
+        tau_s = p.static_friction_coefficient * normal * radius
+        return tau_k, tau_s, -tau_s, 0.0, margin

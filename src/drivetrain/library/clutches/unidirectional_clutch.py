@@ -1,0 +1,88 @@
+"""Unidirectional Clutch: an ideal one-way (ring-hub) clutch."""
+
+from drivetrain.core import Choice, Rotational
+from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
+
+POSITIVE = "from_hub_to_ring_for_positive_rotation"
+NEGATIVE = "from_hub_to_ring_for_negative_rotation"
+# The page has no velocity tolerance; the state machine's band only serves its break-away
+# bookkeeping and the hysteresis of a free-wheeling slip's sign, so it is kept tiny: the slip
+# is reset to zero from at most this value when the clutch locks.
+TOLERANCE = 1e-9  # rad/s
+
+
+class _Mapped:
+    """The builder as FrictionClutchBase sees it: its base/follower ports B and F are this
+    block's hub and ring (in the order the transmission direction asks for), and the internal
+    slip and torque variables are not logged (the block logs w and t in its own convention)."""
+
+    def __init__(self, b, ports, hidden):
+        self._b, self._ports, self._hidden = b, ports, hidden
+
+    def port(self, name):
+        return self._ports[name] if name in self._ports else self._b.port(name)
+
+    def variable(self, name, unit, **options):
+        if name in self._hidden:
+            options["log"] = False
+        return self._b.variable(name, unit, **options)
+
+    def __getattr__(self, name):
+        return getattr(self._b, name)
+
+
+class _Port:
+    def __init__(self, **symbols):
+        self.__dict__.update(symbols)
+
+
+class UnidirectionalClutch(FrictionClutchBase):
+    """Ideal one-way clutch between the hub H and the ring R; slip w = w_H - w_R.
+
+    ``from_hub_to_ring_for_positive_rotation`` (default): the clutch locks when the hub would
+    overrun the ring (w reaching zero from below, or w >= 0 at the start: the slip is reset to
+    zero) and then transmits the torque t from hub to ring that keeps w = 0; it unlocks, and
+    transmits nothing, as soon as the ring is driven ahead of the hub (the torque it holds
+    would have to pull: t < 0), after which w < 0.  ``..._for_negative_rotation`` is the mirror
+    image: locked with w = 0 while the hub is held back against the ring (t <= 0), free with
+    w > 0.  No friction, so no power is dissipated: free, t = 0; locked, w = 0.
+
+    Built on FrictionClutchBase as its one-way part alone (zero friction, never engaged): its
+    base/follower are (H, R) for positive rotation and (R, H) for negative, so that the slip it
+    forbids to go negative is w_R - w_H = -w, resp. w_H - w_R = w.  Logged: ``w`` (w_H - w_R),
+    ``t`` (the torque passed from hub to ring, the through variable at H) and ``mode`` (1 free,
+    0 locked or not yet decided at t = 0).  ``initial_state``: ``unlocked`` decides at the
+    start from the initial slip, ``locked`` starts locked.
+    """
+
+    library = "clutches"
+    ports = (Rotational("H", "hub"), Rotational("R", "ring"))
+    across, through = "slip", "torque"   # FrictionClutchBase's own (internal) variables
+    parameters = (
+        Choice("transmission_direction", (POSITIVE, NEGATIVE), "Transmission direction"),
+        Choice("initial_state", ("unlocked", "locked"), "Initial state"),
+    )
+
+    def is_one_way(self):
+        return True
+
+    def tolerance(self):
+        return TOLERANCE
+
+    def tolerance_symbol(self, b):
+        return TOLERANCE
+
+    def build(self, b):
+        hub, ring = b.port("H"), b.port("R")
+        positive = b.option("transmission_direction") == POSITIVE
+        # the internal through variables are the torques at the mapped ports
+        base, follower = (hub, ring) if positive else (ring, hub)
+        ports = {"B": _Port(slip=base.w, torque=base.t),
+                 "F": _Port(slip=follower.w, torque=follower.t)}
+        super().build(_Mapped(b, ports, hidden=(self.across, self.through)))
+        b.output("w", hub.w - ring.w, "rad/s")
+        b.output("t", hub.t, "N*m")
+
+    def friction(self, b, w):
+        # no friction and never engaged: only the one-way part acts
+        return 0.0, 0.0, 0.0, 0.0, -1.0
