@@ -376,23 +376,9 @@ def test_examples_list_marks_unavailable_ones():
     assert drivetrain("examples")[1] == out
 
 
-def test_running_an_unavailable_example_names_the_missing_block(tmp_path):
-    from drivetrain import examples
-
-    unavailable = [n for n in examples.names() if examples.missing_blocks(n)]
-    if not unavailable:
-        pytest.skip("every example's blocks exist")
-    for name in unavailable:
-        missing = examples.missing_blocks(name)
-        expect_problem(drivetrain("examples", name), 1, f"example {name!r} needs block type",
-                       *missing)
-
-
 def test_run_an_example(tmp_path):
     from drivetrain import examples
 
-    if examples.missing_blocks("Oscillator"):
-        pytest.skip("the Oscillator's blocks are not written yet")
     code, out, err = drivetrain("examples", "oscillator", "--out", tmp_path / "o.csv")
     assert code == 0 and err == []
     assert out.startswith("Oscillator:") and (tmp_path / "o.csv").exists()
