@@ -168,9 +168,9 @@ def _compile(flat):
     system.add_output("~energy.supplied_power", total_supplied, "W", log=False)
 
     # every declared variable is observable under its own name
+    named = {o[0] for o in system.outputs}
     for variable in list(system.variables):
-        if variable.order == 0 and not variable.name.startswith("~") and variable.name not in {
-                o[0] for o in system.outputs}:
+        if variable.order == 0 and not variable.name.startswith("~") and variable.name not in named:
             system.add_output(variable.name, variable.symbol, variable.unit, log=variable.log)
     for path, name, initial, log, labels, symbol in system.modes:
         system.add_output(f"{path}.{name}", symbol, "1", log=log)

@@ -110,6 +110,9 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
                                   "values); reduce fixed_step or add Newton iterations", recorder)
         runtime.check_guards(t, y, yp, recorder)
         if status == 1:
-            y, yp = runtime.handle_event(t, y, yp, recorder, projection_step=step)
+            events = len(runtime.events)
+            y, yp = runtime.handle_event(t, y, yp, recorder)
+            if len(runtime.events) > events:
+                recorder.add(t, y, yp)  # the event's row holds the values after it
         g = runtime.roots(t, y, yp)
     return recorder

@@ -207,7 +207,15 @@ def independent_musts(runtime, t, y, yp, musts):
     """Split the required initial values into independent ones and ones implied by them."""
     c = runtime.compiled
     A = _constraint_matrix(runtime, t, y, yp)
-    if np.linalg.matrix_rank(A) < c.n:
+    active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
+    if active.size:
+        sw_j = runtime.switched_jacobian(t, y, yp)
+        rows = np.zeros((active.size, A.shape[1]))
+        for r, k in enumerate(active):
+            select = c.sw_rows == k
+            np.add.at(rows[r], c.sw_cols[select], sw_j[select])
+        A = np.vstack([A, rows])
+    if np.linalg.matrix_rank(A) < A.shape[0]:
         raise InitializationError(
             f"at t = {t:g} s the equations are singular even before initial values are applied "
             "(a redundant constraint or a locked set that fixes the same motion twice)")

@@ -110,23 +110,15 @@ class Runtime:
         """Consistent state at the start time, then the blocks' initial mode decisions."""
         musts = [k for k, must in enumerate(self.musts) if must]
         guesses = [k for k, must in enumerate(self.musts) if not must]
-        try:
-            y, yp = solve_consistent(self, self.t0, self.y, self.yp, Problem(musts, guesses))
-        except RedundantMusts as redundant:
-            # required values implied by others: solve with the independent ones, then check
-            y, yp = solve_consistent(self, self.t0, self.y, self.yp,
-                                     Problem(redundant.kept, guesses))
-            values = self.fixings(self.t0, y, yp)
-            for k in redundant.dropped:
-                scale = 1.0 + abs(values[k]) + float(np.max(np.abs(y)))
-                if abs(values[k]) > 1e-8 * scale:
-                    raise conflict(self, k, redundant.kept) from None
+        y, yp = self._solve_keeping(self.t0, self.y, self.yp, musts,
+                                    lambda hard: Problem(hard, guesses))
         y, yp = self.decide_modes(self.t0, y, yp, recorder, initial=True)
         self.y, self.yp = y, yp
         return y, yp
 
-    def project(self, t, y, yp):
-        """The consistent state nearest (mass-weighted) to y after a mode change."""
+    def project(self, t, y, yp, keep_required=False):
+        """The consistent state nearest (mass-weighted) to y after a mode change; with
+        ``keep_required`` (at the start) the required initial values hold exactly."""
         j0 = self.jacobian(t, y, yp, 0.0)
         j1 = self.jacobian(t, y, yp, 1.0) - j0
         diff = np.flatnonzero(self.compiled.differential)
@@ -135,8 +127,24 @@ class Runtime:
         weight = mass[diff]
         floor = 1e-9 * (weight.max() if weight.size and weight.max() > 0 else 1.0)
         weight = np.maximum(weight, floor)
-        problem = Problem([], [], reference=np.array(y), reference_weight=weight)
-        return solve_consistent(self, t, y, yp, problem)
+        hard = [k for k, must in enumerate(self.musts) if must] if keep_required else []
+        reference = np.array(y)
+        return self._solve_keeping(t, y, yp, hard, lambda kept: Problem(
+            kept, [], reference=reference, reference_weight=weight))
+
+    def _solve_keeping(self, t, y, yp, hard, problem_for):
+        """solve_consistent with the required values ``hard``; required values implied by the
+        others are left out of the solve and checked afterwards (a conflict names them)."""
+        try:
+            return solve_consistent(self, t, y, yp, problem_for(hard))
+        except RedundantMusts as redundant:
+            y, yp = solve_consistent(self, t, y, yp, problem_for(redundant.kept))
+            values = self.fixings(t, y, yp)
+            for k in redundant.dropped:
+                scale = 1.0 + abs(values[k]) + float(np.max(np.abs(y)))
+                if abs(values[k]) > 1e-8 * scale:
+                    raise conflict(self, k, redundant.kept) from None
+            return y, yp
 
     def algebraic_rates(self, t, y, yp):
         """y' with the rates of the algebraic unknowns filled in (IDA's predictor uses them).
@@ -190,16 +198,17 @@ class Runtime:
                     self.events.append((t, path, f"{name} {_label(self.compiled, index, old)}"
                                                  f" -> {_label(self.compiled, index, new)}"))
                 history.append(path)
-            y, yp = self.project(t, y, yp)
-            initial = False
+            y, yp = self.project(t, y, yp, keep_required=initial)
         blocks = sorted(set(history))
         raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
                            f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
                            recorder)
 
-    def handle_event(self, t, y, yp, recorder, projection_step=None):
+    def handle_event(self, t, y, yp, recorder):
+        """Modes decided at an event; the state is made consistent again even when no mode
+        changes (an equation may switch on a condition of its own)."""
         y, yp = self.decide_modes(t, np.array(y), np.array(yp), recorder)
-        return y, yp
+        return self.project(t, y, yp)
 
     def check_guards(self, t, y, yp, recorder, at_root=False):
         """Stop with an error when a guard of a block is violated (at a root: reached)."""

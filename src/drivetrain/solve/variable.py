@@ -112,7 +112,6 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         if pending_events and abs(t - next_event) <= 1e-12 * max(1.0, abs(t)):
             t = next_event
             pending_events.pop(0)
-            y, yp = runtime.project(t, y, yp)
             y, yp = runtime.handle_event(t, y, yp, recorder)
             solver = start(t, y, yp)
         while grid_index < len(grid) and grid[grid_index] <= t * (1 + 1e-14) + 1e-300:
