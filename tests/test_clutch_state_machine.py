@@ -102,8 +102,10 @@ def test_held_under_a_sine_torque_no_event_after_locking():
         result = model.simulate(stop_time=10.0, **settings)
         assert result.events == []
         assert np.max(np.abs(result["c.S"])) < 1e-9
+        # the fixed step's torque follows its trapezoidal accelerations: O(h^2) off
+        atol = 1e-6 if settings["solver"] == "variable" else 1e-5
         assert np.allclose(result["c.t"], 0.75 * 5.0 * np.sin(2 * np.pi * result.time),
-                           atol=1e-6)
+                           atol=atol)
 
 
 def reversal_model(tK, limit):

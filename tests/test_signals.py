@@ -564,6 +564,12 @@ def test_expression_errors_name_block_parameter_and_position(text, problem, posi
 TOKENS = ["u1", "u2", "t", "pi", "1", "2.5", "1e3", ".5", "+", "-", "*", "/", "^", "**", "(",
           ")", ",", "<", ">=", "==", "!=", "if(", "sin(", "max(", "atan2(", "sqrt(", " ", "x",
           "u0", "3)", "!", "="]
+def _atan2_off_the_cut(y, x):
+    if y == 0 and x < 0:
+        raise ValueError("on the branch cut")
+    return math.atan2(y + 0.0, x + 0.0)
+
+
 POINT = {"t": 0.3, "pi": math.pi, "u1": 0.5, "u2": -1.25, "u3": 2.0}
 
 
@@ -597,9 +603,10 @@ def _combine(children):
         children.map(lambda x: (f"(-{x[0]})", _safe(lambda v: -v, x[1]))),
         st.tuples(st.sampled_from(sorted(_UNARY)), children).map(
             lambda x: (f"{x[0]}({x[1][0]})", _safe(_UNARY[x[0]], x[1][1]))),
-        # CasADi does not keep the sign of a zero: atan2 of zeros is taken with +0
+        # the sign of a zero is not kept through CasADi's simplifications, so atan2 on its
+        # branch cut (y = 0, x < 0: +pi or -pi by the sign of the zero) is not compared
         pair.map(lambda x: (f"atan2({x[0][0]}, {x[1][0]})",
-                            _safe(lambda y, z: math.atan2(y + 0.0, z + 0.0), x[0][1], x[1][1]))),
+                            _safe(_atan2_off_the_cut, x[0][1], x[1][1]))),
         st.tuples(st.sampled_from(["min", "max"]), st.lists(children, min_size=2, max_size=3)).map(
             lambda x: (f"{x[0]}({', '.join(c[0] for c in x[1])})",
                        _safe(min if x[0] == "min" else max, *[c[1] for c in x[1]]))),

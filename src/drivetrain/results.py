@@ -220,12 +220,7 @@ class Recorder:
         count = len(self.times)
         values = np.zeros((count, len(self.columns)))
         stored = np.zeros(count)
-        modes_before = rt.m.copy()
-        observed_all = np.zeros((count, len(compiled.observables)))
-        for row, (t, y, yp, m) in enumerate(zip(self.times, self.ys, self.yps, self.ms)):
-            rt.m[:] = m
-            observed_all[row] = rt.observe(t, y, yp)
-        rt.m[:] = modes_before
+        observed_all = rt.observe_rows(self.times, self.ys, self.yps, self.ms)
         if count:
             values = observed_all[:, self.columns]
             stored = observed_all[:, compiled.energy_columns[0]]

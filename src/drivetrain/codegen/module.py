@@ -49,8 +49,8 @@ def module_source(functions, extra=""):
     return "\n\n".join(parts)
 
 
-def load_module(body, key_hint=""):
-    jit = jit_enabled()
+def load_module(body, key_hint="", jit=True):
+    jit = jit and jit_enabled()
     source = JIT_PREAMBLE.format(jit=bool(jit)) + "\n" + body
     digest = hashlib.sha256((source + key_hint).encode()).hexdigest()[:20]
     name = f"drivetrain_generated_{digest}"

@@ -19,9 +19,13 @@ import pickle
 
 import numpy as np
 
+from ..codegen.evaluator import CasadiFunctions
 from ..errors import StructureError
 
 SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
+# above this many instructions in the residual, Jacobian and roots together, numba would spend
+# minutes compiling straight-line code; such models are evaluated by CasADi's virtual machine
+JIT_INSTRUCTION_LIMIT = 40000
 
 
 @functools.lru_cache(maxsize=1)
@@ -72,6 +76,8 @@ class CompiledSystem:
         self.n_differentiated = 0
         self.dummies = []
         self.equation_labels = []     # (path, label) of each residual
+        self.functions = None         # CasadiFunctions: the functions not in the module
+        self.jit_allowed = True       # small enough for numba to compile the module
         self.module_body = ""
         self.module = None
 
@@ -83,7 +89,7 @@ class CompiledSystem:
         from ..codegen.module import load_module
 
         if self.module is None:
-            self.module = load_module(self.module_body)
+            self.module = load_module(self.module_body, jit=self.jit_allowed)
         return self.module
 
     def __getstate__(self):
@@ -249,23 +255,26 @@ def _compile(flat):
     def vector(items):
         return ca.vertcat(*items) if items else ca.SX(0, 1)
 
-    sources = [
-        function_source(ca.Function("residual", inputs, [F]), "residual", names),
-        function_source(jac_sparse, "jacobian", names + ["cj"]),
-        function_source(ca.Function("roots", inputs, [vector(roots)]), "roots", names),
-        function_source(ca.Function("observe", inputs, [vector(observed)]), "observe", names),
-        function_source(ca.Function("fixings", inputs, [vector(fix)]), "fixings", names),
-        function_source(ca.Function("fixings_jacobian", inputs, [fix_jac]), "fixings_jacobian",
-                        names),
-        function_source(ca.Function("switched", inputs, [vector(sw)]), "switched", names),
-        function_source(ca.Function("switched_active", inputs, [vector(sw_active)]),
-                        "switched_active", names),
-        function_source(ca.Function("switched_jacobian", inputs, [sw_jac]), "switched_jacobian",
-                        names),
-    ]
+    hot = [ca.Function("residual", inputs, [F]), jac_sparse,
+           ca.Function("roots", inputs, [vector(roots)])]
+    cold = [ca.Function("observe", inputs, [vector(observed)]),
+            ca.Function("fixings", inputs, [vector(fix)]),
+            ca.Function("fixings_jacobian", inputs, [fix_jac]),
+            ca.Function("switched", inputs, [vector(sw)]),
+            ca.Function("switched_active", inputs, [vector(sw_active)]),
+            ca.Function("switched_jacobian", inputs, [sw_jac])]
+    instructions = sum(f.n_instructions() for f in hot)
+    compiled.jit_allowed = instructions <= JIT_INSTRUCTION_LIMIT
+    if not compiled.jit_allowed:
+        cold += hot  # evaluated by CasADi: compiling them would cost more than it saves
+    compiled.functions = CasadiFunctions({f.name(): f.serialize() for f in cold})
+    sources = [function_source(hot[0], "residual", names),
+               function_source(hot[1], "jacobian", names + ["cj"]),
+               function_source(hot[2], "roots", names)]
     compiled.sizes = {"roots": len(roots), "observe": len(observed), "fixings": len(fix),
                       "switched": len(sw), "jac_nnz": int(sparsity.nnz()),
-                      "fix_nnz": int(fix_jac.nnz()), "sw_nnz": int(sw_jac.nnz())}
+                      "fix_nnz": int(fix_jac.nnz()), "sw_nnz": int(sw_jac.nnz()),
+                      "instructions": instructions}
     compiled.module_body = module_source(sources, FIXED_STEP_SOURCE)
     return compiled
 

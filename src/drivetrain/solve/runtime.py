@@ -67,43 +67,64 @@ class Runtime:
         self._swa = np.zeros(sizes["switched"])
         self._swj = np.zeros(sizes["sw_nnz"])
         self.n_zero_crossings = len(compiled.zero_crossings)
+        self._functions = compiled.functions
+        self._casadi_hot = "residual" in compiled.functions
 
     # ---- generated functions -------------------------------------------------------------
+    # residual, Jacobian and roots come from the generated module (numba or plain Python), or
+    # from CasADi for very large models; the others are always CasADi functions.  The *_into
+    # forms write into a given array (the solvers' hot path); the plain forms return a copy.
+    def residual_into(self, t, y, yp, out):
+        if self._casadi_hot:
+            return self._functions.into("residual", out, t, y, yp, self.p, self.m)
+        self.module.residual(t, y, yp, self.p, self.m, out)
+        return out
+
+    def jacobian_into(self, t, y, yp, cj, out):
+        if self._casadi_hot:
+            return self._functions.into("jacobian", out, t, y, yp, self.p, self.m, cj)
+        self.module.jacobian(t, y, yp, self.p, self.m, cj, out)
+        return out
+
+    def roots_into(self, t, y, yp, out):
+        if self._casadi_hot:
+            return self._functions.into("roots", out, t, y, yp, self.p, self.m)
+        self.module.roots(t, y, yp, self.p, self.m, out)
+        return out
+
     def residual(self, t, y, yp):
-        self.module.residual(t, y, yp, self.p, self.m, self._r)
-        return self._r.copy()
+        return self.residual_into(t, y, yp, self._r).copy()
 
     def jacobian(self, t, y, yp, cj):
-        self.module.jacobian(t, y, yp, self.p, self.m, cj, self._jv)
-        return self._jv.copy()
+        return self.jacobian_into(t, y, yp, cj, self._jv).copy()
 
     def roots(self, t, y, yp):
-        self.module.roots(t, y, yp, self.p, self.m, self._g)
-        return self._g.copy()
+        return self.roots_into(t, y, yp, self._g).copy()
+
+    def _cold(self, name, buffer, t, y, yp):
+        return self._functions.into(name, buffer, t, y, yp, self.p, self.m).copy()
 
     def observe(self, t, y, yp):
-        self.module.observe(t, y, yp, self.p, self.m, self._obs)
-        return self._obs.copy()
+        return self._cold("observe", self._obs, t, y, yp)
+
+    def observe_rows(self, times, ys, yps, ms):
+        """Observed quantities for many rows at once (rows x quantities)."""
+        return self._functions.rows("observe", times, ys, yps, self.p, ms)
 
     def fixings(self, t, y, yp):
-        self.module.fixings(t, y, yp, self.p, self.m, self._fix)
-        return self._fix.copy()
+        return self._cold("fixings", self._fix, t, y, yp)
 
     def fixings_jacobian(self, t, y, yp):
-        self.module.fixings_jacobian(t, y, yp, self.p, self.m, self._fixj)
-        return self._fixj.copy()
+        return self._cold("fixings_jacobian", self._fixj, t, y, yp)
 
     def switched(self, t, y, yp):
-        self.module.switched(t, y, yp, self.p, self.m, self._sw)
-        return self._sw.copy()
+        return self._cold("switched", self._sw, t, y, yp)
 
     def switched_active(self, t, y, yp):
-        self.module.switched_active(t, y, yp, self.p, self.m, self._swa)
-        return self._swa.copy()
+        return self._cold("switched_active", self._swa, t, y, yp)
 
     def switched_jacobian(self, t, y, yp):
-        self.module.switched_jacobian(t, y, yp, self.p, self.m, self._swj)
-        return self._swj.copy()
+        return self._cold("switched_jacobian", self._swj, t, y, yp)
 
     # ---- states --------------------------------------------------------------------------
     def initialize(self, recorder):
@@ -205,10 +226,10 @@ class Runtime:
                            recorder)
 
     def handle_event(self, t, y, yp, recorder):
-        """Modes decided at an event; the state is made consistent again even when no mode
-        changes (an equation may switch on a condition of its own)."""
-        y, yp = self.decide_modes(t, np.array(y), np.array(yp), recorder)
-        return self.project(t, y, yp)
+        """Modes decided at an event (the state is projected when a mode changes; an event that
+        changes nothing restarts from the state as it is, so that a state sitting on an event
+        function's zero is not nudged back and forth across it)."""
+        return self.decide_modes(t, np.array(y), np.array(yp), recorder)
 
     def check_guards(self, t, y, yp, recorder, at_root=False):
         """Stop with an error when a guard of a block is violated (at a root: reached)."""

@@ -15,15 +15,19 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
     import sksundae
 
     compiled = runtime.compiled
-    module = runtime.module
-    p, m = runtime.p, runtime.m
     n = runtime.n
     rows, cols = compiled.jac_rows, compiled.jac_cols
     use_sparse = n > SPARSE_LIMIT
     stats = {"nfev": 0, "njev": 0, "restarts": 0}
 
+    # IDA hands over read-only arrays; copying them into writable buffers keeps numba to one
+    # compiled version of each function (the fixed-step loop passes writable arrays)
+    y_buffer, yp_buffer = np.zeros(n), np.zeros(n)
+
     def residual(t, y, yp, res):
-        module.residual(t, y, yp, p, m, res)
+        y_buffer[:] = y
+        yp_buffer[:] = yp
+        runtime.residual_into(t, y_buffer, yp_buffer, res)
 
     values = np.zeros(rows.size)
     if use_sparse:
@@ -35,19 +39,24 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         order = np.lexsort((rows, cols))
 
         def jacobian(t, y, yp, res, cj, JJ):
-            module.jacobian(t, y, yp, p, m, cj, values)
+            y_buffer[:] = y
+            yp_buffer[:] = yp
+            runtime.jacobian_into(t, y_buffer, yp_buffer, cj, values)
             JJ[:] = values[order]
     else:
         def jacobian(t, y, yp, res, cj, JJ):
-            module.jacobian(t, y, yp, p, m, cj, values)
+            y_buffer[:] = y
+            yp_buffer[:] = yp
+            runtime.jacobian_into(t, y_buffer, yp_buffer, cj, values)
             JJ[:, :] = 0.0
             np.add.at(JJ, (rows, cols), values)
 
     n_roots = compiled.sizes["roots"]
-    roots_buffer = np.zeros(n_roots)
 
     def events(t, y, yp, ev):
-        module.roots(t, y, yp, p, m, ev)
+        y_buffer[:] = y
+        yp_buffer[:] = yp
+        runtime.roots_into(t, y_buffer, yp_buffer, ev)
 
     # dummy derivatives (accelerations the index reduction made unknowns) follow exactly from the
     # states; a tight absolute tolerance on them only makes IDA crawl, so they get sqrt(atol)
@@ -63,7 +72,6 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         events.terminal = [True] * n_roots
         events.direction = [0] * n_roots
         options.update(eventsfn=events, num_events=n_roots)
-    del roots_buffer
 
     base_nfev = base_njev = 0
 
@@ -86,6 +94,14 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         # output times closer to t than IDA can step are covered by the row just recorded
         while grid_index < len(grid) and grid[grid_index] - t <= _CLOSE * max(1.0, abs(t)):
             grid_index += 1
+        if pending_events and pending_events[0] - t <= _CLOSE * max(1.0, abs(t)):
+            # a time event closer than IDA can step: it happens now
+            pending_events.pop(0)
+            y, yp = runtime.project(t, y, yp)  # inputs jump: a new consistent state
+            y, yp = runtime.handle_event(t, y, yp, recorder)
+            recorder.add(t, y, yp)
+            solver = start(t, y, yp)
+            continue
         next_event = pending_events[0] if pending_events else stop_time
         target = grid[grid_index] if grid_index < len(grid) else stop_time
         target = min(target, next_event)
@@ -112,6 +128,7 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         if pending_events and abs(t - next_event) <= 1e-12 * max(1.0, abs(t)):
             t = next_event
             pending_events.pop(0)
+            y, yp = runtime.project(t, y, yp)  # inputs jump: a new consistent state
             y, yp = runtime.handle_event(t, y, yp, recorder)
             solver = start(t, y, yp)
         while grid_index < len(grid) and grid[grid_index] <= t * (1 + 1e-14) + 1e-300:

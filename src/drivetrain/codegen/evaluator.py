@@ -1,0 +1,45 @@
+"""Evaluating generated functions with CasADi's own virtual machine.
+
+The functions that run only at events, output times and initialisation (observed quantities,
+initial-value conditions, switched constraints) are kept as serialized CasADi functions: they
+need no compilation at all, and ``observe_rows`` evaluates all result rows in one call.  The
+hot functions of a very large model (residual, Jacobian, roots) are evaluated the same way when
+compiling them would take longer than it saves (see ``compile.compiler.JIT_INSTRUCTION_LIMIT``).
+"""
+
+import numpy as np
+
+
+class CasadiFunctions:
+    def __init__(self, serialized):
+        self._serialized = dict(serialized)
+        self._functions = {}
+
+    def function(self, name):
+        if name not in self._functions:
+            import casadi as ca
+
+            self._functions[name] = ca.Function.deserialize(self._serialized[name])
+        return self._functions[name]
+
+    def __contains__(self, name):
+        return name in self._serialized
+
+    def into(self, name, out, *args):
+        """Evaluate ``name`` and write its nonzeros (column-major, as the generated code) to out."""
+        value = self.function(name)(*args)
+        out[:] = np.asarray(value.nonzeros(), dtype=float) if out.size else out
+        return out
+
+    def rows(self, name, t, ys, yps, p, ms):
+        """Evaluate a vector function for every row at once: returns an array rows x outputs."""
+        count = len(t)
+        if count == 0:
+            return np.zeros((0, self.function(name).nnz_out(0)))
+        mapped = self.function(name).map(count)
+        value = mapped(np.asarray(t, dtype=float)[None, :], np.asarray(ys, dtype=float).T,
+                       np.asarray(yps, dtype=float).T, p, np.asarray(ms, dtype=float).T)
+        return np.array(value, dtype=float).T
+
+    def __getstate__(self):
+        return {"_serialized": self._serialized, "_functions": {}}
