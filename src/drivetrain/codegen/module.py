@@ -3,7 +3,7 @@
 The module lives in the cache folder (``DRIVETRAIN_CACHE``, default ``~/.cache/drivetrain``)
 under a name made from the hash of its source, so an unchanged model reuses both the file and
 numba's on-disk cache of the machine code.  ``DRIVETRAIN_JIT=0`` loads the same source as plain
-Python.
+Python; ``DRIVETRAIN_JIT=always`` compiles it even when it is very large.
 """
 
 import hashlib
@@ -30,6 +30,11 @@ else:
 
 def jit_enabled():
     return os.environ.get("DRIVETRAIN_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+
+
+def jit_without_limit():
+    """DRIVETRAIN_JIT=always: compile with numba however large the generated code is."""
+    return os.environ.get("DRIVETRAIN_JIT", "").strip().lower() == "always"
 
 
 def cache_dir():

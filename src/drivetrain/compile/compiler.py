@@ -24,8 +24,9 @@ from ..errors import StructureError
 
 SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
 # above this many instructions in the residual, Jacobian and roots together, numba would spend
-# minutes compiling straight-line code; such models are evaluated by CasADi's virtual machine
-JIT_INSTRUCTION_LIMIT = 40000
+# a minute or more compiling straight-line code (measured: 7500 lines, 66 s); such models
+# are evaluated by CasADi's virtual machine instead (DRIVETRAIN_JIT=always compiles them anyway)
+JIT_INSTRUCTION_LIMIT = 4000
 
 
 @functools.lru_cache(maxsize=1)
@@ -43,9 +44,9 @@ def structure_key(flat):
         parts.append(repr((path, flat.leaves[path].signature())))
     parts.append(repr(sorted((d.name, tuple(m)) for d, m in flat.nodes)))
     parts.append(repr(sorted((s, tuple(k)) for s, k in flat.nets)))
-    from ..codegen.module import jit_enabled
+    from ..codegen.module import jit_enabled, jit_without_limit
 
-    parts.append(f"jit={jit_enabled()}")
+    parts.append(f"jit={jit_enabled()},{jit_without_limit()}")
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
 
 
@@ -264,7 +265,9 @@ def _compile(flat):
             ca.Function("switched_active", inputs, [vector(sw_active)]),
             ca.Function("switched_jacobian", inputs, [sw_jac])]
     instructions = sum(f.n_instructions() for f in hot)
-    compiled.jit_allowed = instructions <= JIT_INSTRUCTION_LIMIT
+    from ..codegen.module import jit_without_limit
+
+    compiled.jit_allowed = jit_without_limit() or instructions <= JIT_INSTRUCTION_LIMIT
     if not compiled.jit_allowed:
         cold += hot  # evaluated by CasADi: compiling them would cost more than it saves
     compiled.functions = CasadiFunctions({f.name(): f.serialize() for f in cold})
