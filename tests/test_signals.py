@@ -565,8 +565,8 @@ TOKENS = ["u1", "u2", "t", "pi", "1", "2.5", "1e3", ".5", "+", "-", "*", "/", "^
           ")", ",", "<", ">=", "==", "!=", "if(", "sin(", "max(", "atan2(", "sqrt(", " ", "x",
           "u0", "3)", "!", "="]
 def _atan2_off_the_cut(y, x):
-    if y == 0 and x < 0:
-        raise ValueError("on the branch cut")
+    if y == 0 and x <= 0:
+        raise ValueError("on the branch cut (or at the origin)")
     return math.atan2(y + 0.0, x + 0.0)
 
 
@@ -604,7 +604,7 @@ def _combine(children):
         st.tuples(st.sampled_from(sorted(_UNARY)), children).map(
             lambda x: (f"{x[0]}({x[1][0]})", _safe(_UNARY[x[0]], x[1][1]))),
         # the sign of a zero is not kept through CasADi's simplifications, so atan2 on its
-        # branch cut (y = 0, x < 0: +pi or -pi by the sign of the zero) is not compared
+        # branch cut (y = 0, x <= 0: +pi, -pi or 0 by the signs of the zeros) is not compared
         pair.map(lambda x: (f"atan2({x[0][0]}, {x[1][0]})",
                             _safe(_atan2_off_the_cut, x[0][1], x[1][1]))),
         st.tuples(st.sampled_from(["min", "max"]), st.lists(children, min_size=2, max_size=3)).map(

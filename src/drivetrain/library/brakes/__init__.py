@@ -1,0 +1,1 @@
+"""Brakes and detents: loaded-contact friction with locking (stick-slip)."""

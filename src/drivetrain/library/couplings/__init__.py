@@ -1,0 +1,1 @@
+"""Couplings and drives: compliant shaft couplings."""
