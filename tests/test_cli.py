@@ -377,8 +377,6 @@ def test_examples_list_marks_unavailable_ones():
 
 
 def test_run_an_example(tmp_path):
-    from drivetrain import examples
-
     code, out, err = drivetrain("examples", "oscillator", "--out", tmp_path / "o.csv")
     assert code == 0 and err == []
     assert out.startswith("Oscillator:") and (tmp_path / "o.csv").exists()

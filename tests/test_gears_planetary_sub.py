@@ -17,8 +17,7 @@ import pytest
 
 import drivetrain as dt
 from drivetrain.library import catalog
-from drivetrain.library.gears.planetary_subcomponents.sun_planet_worm_gear import (
-    geometric_efficiencies)
+from drivetrain.library.gears._losses import thread_efficiencies as geometric_efficiencies
 
 TOL = dict(relative_tolerance=1e-9, absolute_tolerance=1e-12)
 

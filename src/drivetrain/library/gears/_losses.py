@@ -19,6 +19,8 @@ load: the regularised efficiency crosses zero at a speed below the threshold, wh
 finds its equilibrium instead of driving the gear.
 """
 
+import math
+
 import casadi as ca
 
 
@@ -38,3 +40,16 @@ def mesh_torques(lam, c1, u1, c2, u2, forward, reverse, speed, threshold):
     t1 = c1 * lam * ca.if_else(forward_flow, 1.0, regularised(reverse, speed, threshold))
     t2 = c2 * lam * ca.if_else(forward_flow, regularised(forward, speed, threshold), 1.0)
     return t1, t2
+
+
+def thread_efficiencies(alpha, lead, k, cos=math.cos, tan=math.tan):
+    """(driving, back-driving) efficiencies of a thread (worm or screw) with pressure or half
+    angle alpha, lead angle ``lead`` and friction coefficient k:
+
+        forward = (cos a - k tan l) / (cos a + k / tan l)
+        reverse = (cos a - k / tan l) / (cos a + k tan l)     (< 0: self-locking)
+
+    Works on floats, and on CasADi symbols with ``cos=ca.cos, tan=ca.tan``."""
+    forward = (cos(alpha) - k * tan(lead)) / (cos(alpha) + k / tan(lead))
+    reverse = (cos(alpha) - k / tan(lead)) / (cos(alpha) + k * tan(lead))
+    return forward, reverse

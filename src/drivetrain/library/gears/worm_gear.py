@@ -5,7 +5,7 @@ import math
 import casadi as ca
 
 from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques
+from drivetrain.library.gears._losses import mesh_torques, thread_efficiencies
 
 LOSSY = {"friction_model": "constant_efficiency"}
 GEOMETRY = {"friction_model": "constant_efficiency",
@@ -14,14 +14,6 @@ EFFICIENCIES = {"friction_model": "constant_efficiency", "friction_parametrizati
 
 ACUTE = rules.Rule(lambda x: 0.0 < x < math.pi / 2,
                    "must be greater than zero and less than 90 deg")
-
-
-def thread_efficiencies(alpha, lead, k, cos=math.cos, tan=math.tan):
-    """(worm-to-gear, gear-to-worm) efficiencies of a thread with normal pressure angle alpha,
-    lead angle ``lead`` and friction coefficient k; works on floats and CasADi symbols."""
-    forward = (cos(alpha) - k * tan(lead)) / (cos(alpha) + k / tan(lead))
-    reverse = (cos(alpha) - k / tan(lead)) / (cos(alpha) + k * tan(lead))
-    return forward, reverse
 
 
 class WormGear(Component):

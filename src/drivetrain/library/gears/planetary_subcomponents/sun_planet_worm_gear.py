@@ -5,7 +5,7 @@ import math
 import casadi as ca
 
 from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques
+from drivetrain.library.gears._losses import mesh_torques, thread_efficiencies
 
 CONSTANT = {"friction_model": "constant_efficiency"}
 GEOMETRY = {"friction_model": "constant_efficiency",
@@ -13,14 +13,6 @@ GEOMETRY = {"friction_model": "constant_efficiency",
 EFFICIENCIES = {"friction_model": "constant_efficiency", "friction_parametrization": "efficiencies"}
 
 _ACUTE = rules.Rule(lambda x: 0.0 < x < math.pi / 2, "must be greater than 0 and less than 90 deg")
-
-
-def geometric_efficiencies(alpha, lead, k, cos=math.cos, tan=math.tan):
-    """(eta_WG, eta_GW) of a worm thread with normal pressure angle alpha, lead angle lead and
-    friction coefficient k (numbers, or CasADi symbols with ``cos=ca.cos, tan=ca.tan``)."""
-    worm_to_gear = (cos(alpha) - k * tan(lead)) / (cos(alpha) + k / tan(lead))
-    gear_to_worm = (cos(alpha) - k / tan(lead)) / (cos(alpha) + k * tan(lead))
-    return worm_to_gear, gear_to_worm
 
 
 class SunPlanetWormGear(Component):
@@ -98,7 +90,7 @@ class SunPlanetWormGear(Component):
         if not lead < math.pi / 2:
             raise self.error(f"Lead angle must be less than 90 deg, got {math.degrees(lead):g} deg",
                              "lead_angle")
-        worm_to_gear, _ = geometric_efficiencies(self.values["normal_pressure_angle"], lead,
+        worm_to_gear, _ = thread_efficiencies(self.values["normal_pressure_angle"], lead,
                                                  self.values["friction_coefficient"])
         if not worm_to_gear > 0:
             raise self.error(
@@ -119,7 +111,7 @@ class SunPlanetWormGear(Component):
             if b.option("friction_parametrization") == "efficiencies":
                 forward, reverse = b.p.worm_gear_efficiency, b.p.gear_worm_efficiency
             else:
-                forward, reverse = geometric_efficiencies(
+                forward, reverse = thread_efficiencies(
                     b.p.normal_pressure_angle, b.p.lead_angle, b.p.friction_coefficient,
                     cos=ca.cos, tan=ca.tan)
             t_W, t_S = mesh_torques(lam, c_W, W.w, c_S, u_S, forward, reverse, u_S,
