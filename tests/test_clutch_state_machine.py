@@ -182,3 +182,66 @@ def test_parameter_rules():
     clutch = dt.Model("m").add("c", "FundamentalFrictionClutch")
     assert clutch.values == {"directionality": "bidirectional",
                              "clutch_velocity_tolerance": 0.001, "initial_state": "unlocked"}
+
+
+def parallel_clutches(limits=(3.0, 4.0), gear=False):
+    """J1 driven by a ramp torque 10 t, coupled to J2 by two locked clutches in parallel (or by
+    one clutch and a 1:1 gear): the second lock is redundant."""
+    model = dt.Model("parallel")
+    model.add("J1", "Inertia", inertia=1.0)
+    model.add("J2", "Inertia", inertia=1.0)
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Ramp", slope=10.0, unit="N*m")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I")
+    model.connect("src.C", "g.W")
+    model.add("tk", "Constant", value=2.0, unit="N*m")
+    names = ["c1"] if gear else ["c1", "c2"]
+    for name, limit in zip(names, limits):
+        model.add(name, "FundamentalFrictionClutch", initial_state="locked")
+        model.connect("J1.I", f"{name}.B")
+        model.connect("J2.I", f"{name}.F")
+        model.add(f"{name}p", "Constant", value=limit, unit="N*m")
+        model.add(f"{name}m", "Constant", value=-limit, unit="N*m")
+        model.connect(f"{name}p.out", f"{name}.t+")
+        model.connect(f"{name}m.out", f"{name}.t-")
+        model.connect("tk.out", f"{name}.tK")
+    if gear:
+        model.add("gear", "SimpleGear", follower_to_base_teeth_ratio=1,
+                  output_shaft_rotates="in_same_direction_as_input_shaft")
+        model.connect("J1.I", "gear.B")
+        model.connect("J2.I", "gear.F")
+    return model
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_redundant_parallel_locks_share_the_torque_by_the_documented_rule(settings):
+    """The lock that holds first carries the torque (5 t, half the ramp); the redundant one
+    carries none until the first breaks away at its 3 N*m limit (t = 0.6 s); then it takes the
+    rest (5 t - 2 N*m of kinetic torque) up to its own 4 N*m limit, reached at t = 1.2 s."""
+    result = parallel_clutches().simulate(stop_time=1.5, **settings)
+    step = settings.get("fixed_step", 1e-6)
+    changes = [(round(e[0] / step) * step if step > 1e-6 else e[0], e[1], e[2])
+               for e in result.events]
+    assert [c[1:] for c in changes] == [("c2", "state locked -> locked by others"),
+                                        ("c1", "state locked -> reverse"),
+                                        ("c2", "state locked by others -> locked"),
+                                        ("c2", "state locked -> reverse")]
+    assert changes[1][0] == pytest.approx(0.6, abs=step + 1e-9)
+    assert changes[3][0] == pytest.approx(1.2, abs=step + 1e-9)
+    early = result.time < 0.59
+    assert np.allclose(result["c1.t"][early], 5.0 * result.time[early], atol=1e-5)
+    assert np.all(result["c2.t"][early] == 0.0) and np.all(result["c2.M"][early] == 0)
+    middle = (result.time > 0.61) & (result.time < 1.19)
+    assert np.allclose(result["c1.t"][middle], 2.0)
+    assert np.allclose(result["c2.t"][middle], 5.0 * result.time[middle] - 2.0, atol=1e-4)
+    assert np.max(np.abs(result["c1.S"][result.time < 1.19])) < 1e-8
+
+
+def test_a_lock_parallel_to_a_gear_path_carries_nothing():
+    result = parallel_clutches(limits=(3.0,), gear=True).simulate(stop_time=1.0)
+    assert [e[2] for e in result.events] == ["state locked -> locked by others"]
+    assert np.all(result["c1.t"] == 0.0)
+    assert np.allclose(result["J1.w"], result["J2.w"], atol=1e-9)
+    assert np.allclose(result["gear.F.t"], -5.0 * result.time, atol=1e-5)

@@ -187,7 +187,7 @@ def _initial_label(initial):
     return f"{path}.{parameter}" if parameter else label
 
 
-def _constraint_matrix(runtime, t, y, yp):
+def constraint_matrix(runtime, t, y, yp):
     """Dense dF/d(y, y'_differential) at a point."""
     c = runtime.compiled
     n = c.n
@@ -206,7 +206,7 @@ def _constraint_matrix(runtime, t, y, yp):
 def independent_musts(runtime, t, y, yp, musts):
     """Split the required initial values into independent ones and ones implied by them."""
     c = runtime.compiled
-    A = _constraint_matrix(runtime, t, y, yp)
+    A = constraint_matrix(runtime, t, y, yp)
     active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
     if active.size:
         sw_j = runtime.switched_jacobian(t, y, yp)

@@ -51,6 +51,9 @@ class Runtime:
         self.events = []
         self.deciders = [(path, comp) for path, comp in flat.leaves.items()
                          if type(comp).transition is not Component.transition]
+        self.switched_index = {path: k for k, (path, _) in enumerate(compiled.switched)}
+        self.sharers = [(path, comp) for path, comp in flat.leaves.items()
+                        if hasattr(comp, "share_modes") and path in self.switched_index]
         self.musts = []
         for k, (path, parameter, must, _) in enumerate(compiled.initials):
             if parameter is not None and must is None:
@@ -131,6 +134,9 @@ class Runtime:
         """Consistent state at the start time, then the blocks' initial mode decisions."""
         musts = [k for k, must in enumerate(self.musts) if must]
         guesses = [k for k, must in enumerate(self.musts) if not must]
+        before = self.m.copy()
+        self.share_redundant_locks(self.t0, self.y, self.yp, before)
+        self._record_changes(self.t0, before)
         y, yp = self._solve_keeping(self.t0, self.y, self.yp, musts,
                                     lambda hard: Problem(hard, guesses))
         y, yp = self.decide_modes(self.t0, y, yp, recorder, initial=True)
@@ -212,18 +218,65 @@ class Runtime:
                         changes.append((index, path, name, self.m[index], float(value)))
             if not changes:
                 return y, yp
+            before = self.m.copy()
             for index, path, name, old, new in changes:
                 self.m[index] = new
-                _, _, _, log, labels = self.compiled.modes[index]
-                if log or labels:  # internal flags change silently
-                    self.events.append((t, path, f"{name} {_label(self.compiled, index, old)}"
-                                                 f" -> {_label(self.compiled, index, new)}"))
                 history.append(path)
+            self.share_redundant_locks(t, y, yp, before)
+            self._record_changes(t, before)
             y, yp = self.project(t, y, yp, keep_required=initial)
         blocks = sorted(set(history))
         raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
                            f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
                            recorder)
+
+    def _record_changes(self, t, before):
+        for index in np.flatnonzero(self.m != before):
+            path, name, _, log, labels = self.compiled.modes[index]
+            if log or labels:  # internal flags change silently
+                self.events.append((t, path, f"{name} {_label(self.compiled, index, before[index])}"
+                                             f" -> {_label(self.compiled, index, self.m[index])}"))
+
+    def share_redundant_locks(self, t, y, yp, before):
+        """Locks whose velocity constraint the others already impose carry no torque.
+
+        Blocks that can share a lock (``share_modes`` / ``carry_modes`` and ``holds_lock``) are
+        all relieved, then re-locked one at a time, those that carried before first, each only
+        if its constraint is independent of the equations and of the locks taken so far.  The
+        rule: the locks that hold first carry the torque; a redundant one carries none until
+        they let go (its constraint is tested again at every event), so two clutches in series
+        or a clutch parallel to a gear path never make the equations singular."""
+        candidates = [(path, comp) for path, comp in self.sharers
+                      if comp.holds_lock(lambda name, p=path: self.m[self.mode_index[(p, name)]])]
+        if not candidates:
+            return
+        for path, comp in candidates:
+            self._set_modes(path, comp.share_modes)
+        from .initialize import constraint_matrix
+
+        accepted = [constraint_matrix(self, t, y, yp)]
+        rank = np.linalg.matrix_rank(accepted[0])
+        sw_j = self.switched_jacobian(t, y, yp)
+        c = self.compiled
+        carried_before = [item for item in candidates if self._carried(item, before)]
+        ordered = carried_before + [item for item in candidates if item not in carried_before]
+        for path, comp in ordered:
+            row = np.zeros((1, accepted[0].shape[1]))
+            select = c.sw_rows == self.switched_index[path]
+            np.add.at(row[0], c.sw_cols[select], sw_j[select])
+            trial = np.vstack(accepted + [row])
+            if np.linalg.matrix_rank(trial) > rank:
+                accepted.append(row)
+                rank += 1
+                self._set_modes(path, comp.carry_modes)
+
+    def _carried(self, item, modes):
+        path, comp = item
+        return all(modes[self.mode_index[(path, n)]] == v for n, v in comp.carry_modes.items())
+
+    def _set_modes(self, path, values):
+        for name, value in values.items():
+            self.m[self.mode_index[(path, name)]] = float(value)
 
     def handle_event(self, t, y, yp, recorder):
         """Modes decided at an event (the state is projected when a mode changes; an event that

@@ -26,7 +26,10 @@ Transitions, decided on one consistent state at each event (``transition``):
 - just after a break-away the slip is inside the band: no lock test until it leaves the band
   (flag ``breakaway``), except the acceleration check above;
 - initial state ``unlocked`` decides locked / forward / reverse at the start; ``locked`` starts
-  locked with no test.
+  locked with no test;
+- a lock that other locks or gear paths already impose (state 3, "locked by others") carries no
+  torque and adds no constraint; the lock that held first carries the torque, and when it lets
+  go the other takes over (Runtime.share_redundant_locks tests this at every event).
 
 Unidirectional clutches add a one-way clutch in parallel: the slip may not become negative; the
 one-way part locks at zero slip whatever tau_K is and holds any torque that would drive the slip
@@ -37,10 +40,11 @@ import casadi as ca
 
 from drivetrain.core import Component, Rotational
 
-LOCKED, FORWARD, REVERSE, INITIAL = 0, 1, -1, 2
+LOCKED, FORWARD, REVERSE, INITIAL, SHARED = 0, 1, -1, 2, 3
 BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events are located
+ROUND_OFF_ACCELERATION = 1e-9  # rad/s^2 (m/s^2): slip accelerations below this are round-off
 STATE_LABELS = {LOCKED: "locked", FORWARD: "forward", REVERSE: "reverse",
-                INITIAL: "initial unlocked"}
+                INITIAL: "initial unlocked", SHARED: "locked by others"}
 
 
 class FrictionClutchBase(Component):
@@ -88,7 +92,8 @@ class FrictionClutchBase(Component):
         tau_plus = ca.if_else(engagement > 0, tau_plus, 0.0)
         tau_minus = ca.if_else(engagement > 0, tau_minus, 0.0)
         locked = state == LOCKED
-        direction = ca.if_else(state == INITIAL, 0.0, state)  # the mode signal M
+        # the mode signal M: 0 for initial unlocked and for a lock that others carry
+        direction = ca.if_else(ca.logic_or(state == INITIAL, state == SHARED), 0.0, state)
         slipping_torque = -direction * tau_k - drag
         b.constraint("lock", w_F - w_B, force_unit, active=locked, otherwise=t - slipping_torque,
                      reaction=False)
@@ -107,16 +112,28 @@ class FrictionClutchBase(Component):
         # follows the sign of its slip, once the slip is past the band on the other side (so
         # that a slip that is zero but for round-off does not make M flicker)
         reversal = ca.if_else(engagement > 0, w, w + direction * tolerance)
-        b.zero_crossing(ca.if_else(locked, t - tau_plus, reversal),
+        shared = state == SHARED  # no event of its own: the runtime re-tests it at every event
+        b.zero_crossing(ca.if_else(shared, 1.0, ca.if_else(locked, t - tau_plus, reversal)),
                         "slip reversal / upper static limit")
-        b.zero_crossing(ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance),
+        b.zero_crossing(ca.if_else(shared, 1.0,
+                                   ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance)),
                         "velocity band / lower static limit")
         b.zero_crossing(engagement, "engagement")
         b.energy(dissipated=ca.if_else(locked, 0.0, -t * w))
 
     # ---- the state machine -------------------------------------------------------------
+    # a lock whose constraint the others already impose is "locked by others": no constraint,
+    # no torque (the runtime decides this, see Runtime.share_redundant_locks)
+    carry_modes = {"state": LOCKED}
+    share_modes = {"state": SHARED}
+
+    def holds_lock(self, mode):
+        return mode("state") in (LOCKED, SHARED)
+
     def transition(self, state):
         mode = int(state.mode("state"))
+        if mode == SHARED:
+            return None
         if mode == INITIAL:
             return self._initial(state)
         if mode == LOCKED:
@@ -157,7 +174,9 @@ class FrictionClutchBase(Component):
         if state.mode("breakaway"):
             if abs(w) >= tolerance * (1 - BAND_EDGE):
                 return {"breakaway": 0}
-            if (engaged or self.is_one_way()) and a * mode < 0:
+            # an acceleration that is zero but for round-off (the slip held by another lock)
+            # does not count as pointing back
+            if (engaged or self.is_one_way()) and a * mode < -ROUND_OFF_ACCELERATION:
                 return {"state": LOCKED, "breakaway": 0}
             return None
         crossed = w * mode < 0
