@@ -245,3 +245,36 @@ def test_a_lock_parallel_to_a_gear_path_carries_nothing():
     assert np.all(result["c1.t"] == 0.0)
     assert np.allclose(result["J1.w"], result["J2.w"], atol=1e-9)
     assert np.allclose(result["gear.F.t"], -5.0 * result.time, atol=1e-5)
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_two_locked_clutches_in_series_through_a_massless_node(settings):
+    """J1 -- c1 -- (no inertia) -- c2 -- J2, both locked, a ramp torque 10 t on J1: both carry
+    5 t; c1 (limit 3) breaks away at 0.6 s, then passes its kinetic 2 N*m through c2."""
+    model = dt.Model("series")
+    model.add("J1", "Inertia", inertia=1.0)
+    model.add("J2", "Inertia", inertia=1.0)
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", "Ramp", slope=10.0, unit="N*m")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I")
+    model.connect("src.C", "g.W")
+    model.add("tk", "Constant", value=2.0, unit="N*m")
+    for name, limit in (("c1", 3.0), ("c2", 4.0)):
+        model.add(name, "FundamentalFrictionClutch", initial_state="locked")
+        model.add(f"{name}p", "Constant", value=limit, unit="N*m")
+        model.add(f"{name}m", "Constant", value=-limit, unit="N*m")
+        model.connect(f"{name}p.out", f"{name}.t+")
+        model.connect(f"{name}m.out", f"{name}.t-")
+        model.connect("tk.out", f"{name}.tK")
+    model.connect("J1.I", "c1.B")
+    model.connect("c1.F", "c2.B")
+    model.connect("c2.F", "J2.I")
+    result = model.simulate(stop_time=1.0, **settings)
+    step = settings.get("fixed_step", 1e-6)
+    assert [e[1:] for e in result.events] == [("c1", "state locked -> reverse")]
+    assert result.events[0][0] == pytest.approx(0.6, abs=step + 1e-9)
+    tolerance = 1e-6 if settings["solver"] == "variable" else 5e-3
+    assert result["J2.w"][-1] == pytest.approx(0.9 + 2.0 * 0.4, abs=tolerance)
+    assert result["J1.w"][-1] == pytest.approx(3.3, abs=tolerance)
