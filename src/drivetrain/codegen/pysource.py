@@ -69,7 +69,7 @@ def function_source(function, name, input_names, output_name="out"):
         elif op in _UNARY:
             body.append(f"w{out[0]} = " + _UNARY[op].format(a=f"w{args[0]}"))
         else:
-            raise NotImplementedError(f"CasADi operation {op} has no Python translation")
+            raise ValueError(f"CasADi operation {op} has no Python translation")
     if not body:
         body.append("pass")
     # an output entry that no instruction writes is a structural zero: clear it first

@@ -27,7 +27,7 @@ class VariableInputs:
     """Mixin: ``input_count()`` numbered inputs in1..inN and the output ``out``."""
 
     def input_count(self):
-        raise NotImplementedError
+        raise TypeError(f"{type(self).__name__} must say how many inputs it has (input_count)")
 
     def active_ports(self):
         return numbered_inputs(self.input_count()) + (SignalOut("out"),)
