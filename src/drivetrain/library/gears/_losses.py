@@ -53,3 +53,27 @@ def thread_efficiencies(alpha, lead, k, cos=math.cos, tan=math.tan):
     forward = (cos(alpha) - k * tan(lead)) / (cos(alpha) + k / tan(lead))
     reverse = (cos(alpha) - k / tan(lead)) / (cos(alpha) + k * tan(lead))
     return forward, reverse
+
+
+def thread_mesh_efficiencies(b, angle, forward, reverse):
+    """The (forward, reverse) efficiency symbols of a thread mesh: the parameters ``forward``
+    and ``reverse`` when efficiencies are given, else those of its geometry (the angle parameter
+    ``angle``, the lead angle and the friction coefficient)."""
+    if b.option("friction_parametrization") == "efficiencies":
+        return getattr(b.p, forward), getattr(b.p, reverse)
+    return thread_efficiencies(getattr(b.p, angle), b.p.lead_angle, b.p.friction_coefficient,
+                               cos=ca.cos, tan=ca.tan)
+
+
+def require_driving_thread(component, angle, driver, driven):
+    """validate(): a thread given by its geometry must let ``driver`` drive ``driven``."""
+    if not component.visible("lead_angle"):
+        return
+    forward, _ = thread_efficiencies(component.values[angle], component.values["lead_angle"],
+                                     component.values["friction_coefficient"])
+    if not forward > 0:
+        raise component.error(
+            f"with this friction coefficient and these thread angles the {driver} cannot drive "
+            f"the {driven}: the {driver}-{driven} efficiency (cos a - k tan l)/(cos a + k/tan l) "
+            f"is {forward:.6g}; it must be greater than zero (lower the friction coefficient or "
+            "the lead angle)", "friction_coefficient")

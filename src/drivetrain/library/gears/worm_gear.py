@@ -2,10 +2,10 @@
 
 import math
 
-import casadi as ca
 
 from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques, thread_efficiencies
+from drivetrain.library.gears._losses import (
+    mesh_torques, require_driving_thread, thread_mesh_efficiencies)
 
 LOSSY = {"friction_model": "constant_efficiency"}
 GEOMETRY = {"friction_model": "constant_efficiency",
@@ -80,26 +80,7 @@ class WormGear(Component):
     )
 
     def validate(self):
-        if not self.visible("lead_angle"):
-            return
-        lead = self.values["lead_angle"]
-        forward, _ = thread_efficiencies(self.values["normal_pressure_angle"], lead,
-                                         self.values["friction_coefficient"])
-        if not forward > 0:
-            raise self.error(
-                f"with this friction coefficient and these thread angles the worm cannot drive "
-                f"the gear: worm-gear efficiency (cos a - k tan lambda)/(cos a + k/tan lambda) = "
-                f"{forward:.6g}, it must be greater than zero; lower the friction coefficient "
-                f"or the lead angle", "friction_coefficient")
-
-    def efficiencies(self):
-        """The (worm-gear, gear-worm) efficiencies as numbers (None without friction losses)."""
-        if self.values["friction_model"] != "constant_efficiency":
-            return None
-        if self.values["friction_parametrization"] == "efficiencies":
-            return self.values["worm_gear_efficiency"], self.values["gear_worm_efficiency"]
-        return thread_efficiencies(self.values["normal_pressure_angle"],
-                                   self.values["lead_angle"], self.values["friction_coefficient"])
+        require_driving_thread(self, "normal_pressure_angle", "worm", "gear")
 
     def build(self, b):
         W, G = b.port("W"), b.port("G")
@@ -109,12 +90,8 @@ class WormGear(Component):
         if b.option("friction_model") == "no_friction_losses":
             t_W, t_G = c_W * lam, c_G * lam
         else:
-            if b.option("friction_parametrization") == "efficiencies":
-                forward, reverse = b.p.worm_gear_efficiency, b.p.gear_worm_efficiency
-            else:
-                forward, reverse = thread_efficiencies(
-                    b.p.normal_pressure_angle, b.p.lead_angle, b.p.friction_coefficient,
-                    cos=ca.cos, tan=ca.tan)
+            forward, reverse = thread_mesh_efficiencies(
+                b, "normal_pressure_angle", "worm_gear_efficiency", "gear_worm_efficiency")
             t_W, t_G = mesh_torques(lam, c_W, W.w, c_G, G.w, forward, reverse, G.w,
                                     b.p.angular_velocity_threshold)
         mu = b.p.viscous_friction_coefficients_at_worm_and_gear

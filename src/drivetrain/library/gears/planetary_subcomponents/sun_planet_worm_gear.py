@@ -2,10 +2,10 @@
 
 import math
 
-import casadi as ca
 
 from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques, thread_efficiencies
+from drivetrain.library.gears._losses import (
+    mesh_torques, require_driving_thread, thread_mesh_efficiencies)
 
 CONSTANT = {"friction_model": "constant_efficiency"}
 GEOMETRY = {"friction_model": "constant_efficiency",
@@ -90,15 +90,7 @@ class SunPlanetWormGear(Component):
         if not lead < math.pi / 2:
             raise self.error(f"Lead angle must be less than 90 deg, got {math.degrees(lead):g} deg",
                              "lead_angle")
-        worm_to_gear, _ = thread_efficiencies(self.values["normal_pressure_angle"], lead,
-                                                 self.values["friction_coefficient"])
-        if not worm_to_gear > 0:
-            raise self.error(
-                f"with this friction coefficient, lead angle {math.degrees(lead):g} deg and "
-                f"normal pressure angle {math.degrees(self.values['normal_pressure_angle']):g} "
-                f"deg the worm-gear efficiency (cos a - k tan l)/(cos a + k/tan l) is "
-                f"{worm_to_gear:.6g}; it must be greater than zero (lower the friction "
-                f"coefficient or the lead angle)", "friction_coefficient")
+        require_driving_thread(self, "normal_pressure_angle", "worm", "gear")
 
     def build(self, b):
         C, W, S = b.port("C"), b.port("W"), b.port("S")
@@ -108,12 +100,8 @@ class SunPlanetWormGear(Component):
         c_W, c_S = 1.0, -R
         lam = b.constraint("lam", c_W * W.w + c_S * u_S, "N*m")
         if b.option("friction_model") == "constant_efficiency":
-            if b.option("friction_parametrization") == "efficiencies":
-                forward, reverse = b.p.worm_gear_efficiency, b.p.gear_worm_efficiency
-            else:
-                forward, reverse = thread_efficiencies(
-                    b.p.normal_pressure_angle, b.p.lead_angle, b.p.friction_coefficient,
-                    cos=ca.cos, tan=ca.tan)
+            forward, reverse = thread_mesh_efficiencies(
+                b, "normal_pressure_angle", "worm_gear_efficiency", "gear_worm_efficiency")
             t_W, t_S = mesh_torques(lam, c_W, W.w, c_S, u_S, forward, reverse, u_S,
                                     b.p.angular_velocity_threshold)
         else:

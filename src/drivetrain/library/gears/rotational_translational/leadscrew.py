@@ -2,10 +2,10 @@
 
 import math
 
-import casadi as ca
 
 from drivetrain.core import Choice, Component, Param, Rotational, Translational, rules
-from drivetrain.library.gears._losses import mesh_torques, thread_efficiencies
+from drivetrain.library.gears._losses import (
+    mesh_torques, require_driving_thread, thread_mesh_efficiencies)
 
 LOSSY = {"friction_model": "constant_efficiency"}
 GEOMETRY = {"friction_model": "constant_efficiency",
@@ -87,26 +87,7 @@ class Leadscrew(Component):
     )
 
     def validate(self):
-        if not self.visible("lead_angle"):
-            return
-        lead = self.values["lead_angle"]
-        forward, _ = thread_efficiencies(self.values["acme_thread_half_angle"], lead,
-                                         self.values["friction_coefficient"])
-        if not forward > 0:
-            raise self.error(
-                f"with this friction coefficient and these thread angles the screw cannot drive "
-                f"the nut: screw-nut efficiency (cos a - k tan lambda)/(cos a + k/tan lambda) = "
-                f"{forward:.6g}, it must be greater than zero; lower the friction coefficient "
-                f"or the lead angle", "friction_coefficient")
-
-    def efficiencies(self):
-        """The (screw-nut, nut-screw) efficiencies as numbers (None without friction losses)."""
-        if self.values["friction_model"] != "constant_efficiency":
-            return None
-        if self.values["friction_parametrization"] == "efficiencies":
-            return self.values["screw_nut_efficiency"], self.values["nut_screw_efficiency"]
-        return thread_efficiencies(self.values["acme_thread_half_angle"],
-                                   self.values["lead_angle"], self.values["friction_coefficient"])
+        require_driving_thread(self, "acme_thread_half_angle", "screw", "nut")
 
     def build(self, b):
         S, N = b.port("S"), b.port("N")
@@ -116,12 +97,8 @@ class Leadscrew(Component):
         if b.option("friction_model") == "no_friction_losses":
             t_S, f_N = c_S * lam, c_N * lam
         else:
-            if b.option("friction_parametrization") == "efficiencies":
-                forward, reverse = b.p.screw_nut_efficiency, b.p.nut_screw_efficiency
-            else:
-                forward, reverse = thread_efficiencies(
-                    b.p.acme_thread_half_angle, b.p.lead_angle, b.p.friction_coefficient,
-                    cos=ca.cos, tan=ca.tan)
+            forward, reverse = thread_mesh_efficiencies(
+                b, "acme_thread_half_angle", "screw_nut_efficiency", "nut_screw_efficiency")
             t_S, f_N = mesh_torques(lam, c_S, S.w, c_N, N.v, forward, reverse, N.v,
                                     b.p.linear_velocity_threshold)
         b.equation(S.t - (t_S + b.p.viscous_friction_coefficient * S.w))
