@@ -33,6 +33,26 @@ def signals(model, tK, t_plus=20.0, t_minus=-20.0, tK_step=None):
     return model
 
 
+def drive_J1(model, signal, **values):
+    """A torque source, commanded by a ``signal`` block, driving J1 against the ground."""
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("T", signal, **values)
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J1.I")
+    model.connect("src.C", "g.W")
+
+
+def locked_clutch(model, name, limit):
+    """A Fundamental clutch starting locked, static limits +-limit, kinetic torque from tk."""
+    model.add(name, "FundamentalFrictionClutch", initial_state="locked")
+    model.add(f"{name}p", "Constant", value=limit, unit="N*m")
+    model.add(f"{name}m", "Constant", value=-limit, unit="N*m")
+    model.connect(f"{name}p.out", f"{name}.t+")
+    model.connect(f"{name}m.out", f"{name}.t-")
+    model.connect("tk.out", f"{name}.tK")
+
+
 def state_changes(result, block="c"):
     return [e for e in result.events if e[1] == block and e[2].startswith("state")]
 
@@ -64,13 +84,9 @@ def test_locked_clutch_breaks_away_when_the_torque_reaches_the_static_limit(sett
     model = dt.Model("unlock")
     model.add("J1", "Inertia", inertia=1.0)
     model.add("J2", "Inertia", inertia=3.0)
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Ramp", slope=10.0, unit="N*m")
+    drive_J1(model, "Ramp", slope=10.0, unit="N*m")
     model.add("c", "FundamentalFrictionClutch", initial_state="locked")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I", "c.B")
-    model.connect("src.C", "g.W")
+    model.connect("J1.I", "c.B")
     model.connect("J2.I", "c.F")
     signals(model, tK=4.0, t_plus=6.0, t_minus=-6.0)
     result = model.simulate(stop_time=2.0, **settings)
@@ -89,13 +105,9 @@ def test_held_under_a_sine_torque_no_event_after_locking():
     model = dt.Model("hold")
     model.add("J1", "Inertia", inertia=1.0)
     model.add("J2", "Inertia", inertia=3.0)
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Sine", amplitude=5.0, frequency=1.0, unit="N*m")
+    drive_J1(model, "Sine", amplitude=5.0, frequency=1.0, unit="N*m")
     model.add("c", "FundamentalFrictionClutch", initial_state="locked")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I", "c.B")
-    model.connect("src.C", "g.W")
+    model.connect("J1.I", "c.B")
     model.connect("J2.I", "c.F")
     signals(model, tK=4.0, t_plus=6.0, t_minus=-6.0)
     for settings in SOLVERS:
@@ -111,12 +123,7 @@ def test_held_under_a_sine_torque_no_event_after_locking():
 def reversal_model(tK, limit):
     """J1 starts slower than J2 and is driven up by a constant torque through zero slip."""
     model = two_inertias(J1=1.0, J2=1.0, w1=0.0, w2=1.0)
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Constant", value=10.0, unit="N*m")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I")
-    model.connect("src.C", "g.W")
+    drive_J1(model, "Constant", value=10.0, unit="N*m")
     return signals(model, tK=tK, t_plus=limit, t_minus=-limit)
 
 
@@ -147,12 +154,7 @@ def test_number_of_mode_changes_is_what_the_physics_implies():
 def test_unidirectional_clutch_is_a_ratchet(settings):
     # no friction (tK = 0): the one-way part carries the load whenever F would lag
     model = two_inertias(J1=1.0, J2=1.0, w1=0.0, w2=0.0, directionality="unidirectional")
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Sine", amplitude=4.0, frequency=1.0, unit="N*m")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I")
-    model.connect("src.C", "g.W")
+    drive_J1(model, "Sine", amplitude=4.0, frequency=1.0, unit="N*m")
     signals(model, tK=0.0, t_plus=1.0, t_minus=-1.0)
     result = model.simulate(stop_time=1.0, **settings)
     drive = result.time < 0.49  # positive torque on the base: it drives the follower
@@ -190,23 +192,13 @@ def parallel_clutches(limits=(3.0, 4.0), gear=False):
     model = dt.Model("parallel")
     model.add("J1", "Inertia", inertia=1.0)
     model.add("J2", "Inertia", inertia=1.0)
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Ramp", slope=10.0, unit="N*m")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I")
-    model.connect("src.C", "g.W")
+    drive_J1(model, "Ramp", slope=10.0, unit="N*m")
     model.add("tk", "Constant", value=2.0, unit="N*m")
     names = ["c1"] if gear else ["c1", "c2"]
     for name, limit in zip(names, limits):
-        model.add(name, "FundamentalFrictionClutch", initial_state="locked")
+        locked_clutch(model, name, limit)
         model.connect("J1.I", f"{name}.B")
         model.connect("J2.I", f"{name}.F")
-        model.add(f"{name}p", "Constant", value=limit, unit="N*m")
-        model.add(f"{name}m", "Constant", value=-limit, unit="N*m")
-        model.connect(f"{name}p.out", f"{name}.t+")
-        model.connect(f"{name}m.out", f"{name}.t-")
-        model.connect("tk.out", f"{name}.tK")
     if gear:
         model.add("gear", "SimpleGear", follower_to_base_teeth_ratio=1,
                   output_shaft_rotates="in_same_direction_as_input_shaft")
@@ -254,20 +246,10 @@ def test_two_locked_clutches_in_series_through_a_massless_node(settings):
     model = dt.Model("series")
     model.add("J1", "Inertia", inertia=1.0)
     model.add("J2", "Inertia", inertia=1.0)
-    model.add("src", "IdealTorqueSource")
-    model.add("g", "MechanicalRotationalReference")
-    model.add("T", "Ramp", slope=10.0, unit="N*m")
-    model.connect("T.out", "src.S")
-    model.connect("src.R", "J1.I")
-    model.connect("src.C", "g.W")
+    drive_J1(model, "Ramp", slope=10.0, unit="N*m")
     model.add("tk", "Constant", value=2.0, unit="N*m")
     for name, limit in (("c1", 3.0), ("c2", 4.0)):
-        model.add(name, "FundamentalFrictionClutch", initial_state="locked")
-        model.add(f"{name}p", "Constant", value=limit, unit="N*m")
-        model.add(f"{name}m", "Constant", value=-limit, unit="N*m")
-        model.connect(f"{name}p.out", f"{name}.t+")
-        model.connect(f"{name}m.out", f"{name}.t-")
-        model.connect("tk.out", f"{name}.tK")
+        locked_clutch(model, name, limit)
     model.connect("J1.I", "c1.B")
     model.connect("c1.F", "c2.B")
     model.connect("c2.F", "J2.I")

@@ -2,7 +2,6 @@
 
 import math
 
-
 from drivetrain.core import Choice, Component, Param, Rotational, Translational, rules
 from drivetrain.library.gears._losses import (
     mesh_torques, require_driving_thread, thread_mesh_efficiencies)
