@@ -1,0 +1,1 @@
+"""Engines: the generic internal combustion engine."""

@@ -1,0 +1,1 @@
+"""Tires and vehicles: tire models, rolling resistance and the two-axle vehicle body."""
