@@ -166,6 +166,37 @@ def test_unidirectional_clutch_is_a_ratchet(settings):
     assert result["J2.w"][-1] == pytest.approx(result["J2.w"][drive][-1], abs=0.02)
 
 
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_one_way_lock_holding_no_torque_lets_go_when_the_torque_pulls(settings):
+    # at rest at t = 0 the one-way part locks carrying nothing; a braking torque on the base
+    # from then on: it must let go at once (within one fixed step), the follower free-wheels
+    model = two_inertias(J1=1.0, J2=1.0, w1=0.0, w2=0.0, directionality="unidirectional")
+    drive_J1(model, "Sine", amplitude=-4.0, frequency=1.0, unit="N*m")
+    signals(model, tK=0.0, t_plus=1.0, t_minus=-1.0)
+    result = model.simulate(stop_time=0.4, **settings)
+    changes = state_changes(result)
+    assert [c[2] for c in changes] == ["state initial unlocked -> locked",
+                                       "state locked -> forward"]
+    assert changes[1][0] <= settings.get("fixed_step", 1e-6)
+    assert np.allclose(result["J2.w"], 0.0, atol=1e-5)  # nothing reaches the follower
+    theory = -4.0 / (2 * np.pi) * (1 - np.cos(2 * np.pi * result.time))
+    assert np.allclose(result["J1.w"], theory, atol=1e-4)
+    assert np.all(result["c.M"][result.time > 0.002] == 1)
+
+
+def test_energy_of_the_last_instant_of_slip_is_booked_as_dissipated():
+    # a wide velocity band (0.5 rad/s): the lock removes 1/2 J_eff w_tol^2 = 0.083 J of
+    # kinetic energy, which the friction turns into heat; the balance must still close
+    model = signals(two_inertias(tolerance=0.5), tK=5.0)
+    result = model.simulate(stop_time=3.0, relative_tolerance=1e-9, absolute_tolerance=1e-12)
+    assert [c[2] for c in state_changes(result)] == ["state initial unlocked -> reverse",
+                                                     "state reverse -> locked"]
+    balance = result.energy_balance()
+    assert balance["relative_closure"] < 1e-6
+    # the heat is the whole loss of kinetic energy: 1/2 * 10^2 - 1/2 * 3 * (10/3)^2
+    assert balance["dissipated"][-1] == pytest.approx(50.0 - 50.0 / 3.0, rel=1e-9)
+
+
 def test_dissipated_power_and_energy_balance_through_lock_and_unlock():
     model = reversal_model(2.0, 3.0)
     result = model.simulate(stop_time=1.0, relative_tolerance=1e-9, absolute_tolerance=1e-12)

@@ -13,6 +13,7 @@ from ..errors import SimulationError
 from .initialize import Problem, RedundantMusts, conflict, solve_consistent
 
 MAX_MODE_ITERATIONS = 20
+RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
 
 
 class ModeState:
@@ -173,42 +174,65 @@ class Runtime:
                     raise conflict(self, k, redundant.kept) from None
             return y, yp
 
-    def algebraic_rates(self, t, y, yp):
-        """y' with the rates of the algebraic unknowns filled in (IDA's predictor uses them).
+    def restart_point(self, t, y, yp, rtol, atol):
+        """(y, y') to restart the integrator from: consistent, with the rates of the algebraic
+        unknowns filled in (IDA's predictor uses them).
 
-        Differentiating F = 0 along the solution: F_z z' + F_x' x'' = -(F_t + F_x x'), where z are
-        the algebraic and x the differential unknowns; the left matrix is the index-1 one."""
-        import scipy.sparse as sp
+        A state taken from the integrator's interpolation at a root satisfies F = 0 only to the
+        interpolation's error, and IDA cannot start from algebraic unknowns that are off by
+        more than its tolerances (its error test then fails at any step size).  Newton steps on
+        F(t, y, y') = 0 for the algebraic unknowns and the differential rates, the differential
+        unknowns kept (as IDA's own initial-condition calculation does), correct such a state;
+        a state whose corrections are far inside the tolerances is left exactly as it is, so
+        that an event function sitting at zero does not flicker in sign.  Then, differentiating
+        F = 0 along the solution, F_z z' + F_x' x'' = -(F_t + F_x x') gives the algebraic
+        rates z' (z algebraic, x differential); the left matrix is the index-1 one."""
         import scipy.sparse.linalg as spla
 
         c = self.compiled
         algebraic = ~c.differential
         if not algebraic.any():
-            return yp
+            return y, yp
+        y, yp = np.array(y, dtype=float), np.array(yp, dtype=float)
+        try:
+            solve = spla.splu(self._index1_matrix(t, y, yp)).solve
+        except RuntimeError:  # singular: restart from the state as it is
+            return y, yp
+        for _ in range(RESTART_NEWTON_STEPS):
+            step = solve(-self.residual(t, y, yp))
+            scale = rtol * np.abs(y[algebraic]) + atol[algebraic]
+            if not np.all(np.isfinite(step)) or np.max(np.abs(step[algebraic]) / scale) < 0.01:
+                break
+            y[algebraic] += step[algebraic]
+            yp[c.differential] += step[c.differential]
         delta = 1e-7 * (1.0 + abs(t))
         ahead = np.where(c.differential, y + delta * yp, y)
         change = (self.residual(t + delta, ahead, yp) - self.residual(t, y, yp)) / delta
+        rates = solve(-change)
+        if np.all(np.isfinite(rates)):
+            yp[algebraic] = rates[algebraic]
+        return y, yp
+
+    def _index1_matrix(self, t, y, yp):
+        """dF/dz for the algebraic unknowns z and dF/dx' for the differential ones x."""
+        import scipy.sparse as sp
+
+        c = self.compiled
         j0 = self.jacobian(t, y, yp, 0.0)
         j1 = self.jacobian(t, y, yp, 1.0) - j0
-        values = np.where(algebraic[c.jac_cols], j0, j1)
-        matrix = sp.csc_matrix((values, (c.jac_rows, c.jac_cols)), shape=(self.n, self.n))
-        try:
-            rates = spla.spsolve(matrix, -change)
-        except RuntimeError:
-            return yp
-        if not np.all(np.isfinite(rates)):
-            return yp
-        result = np.array(yp, dtype=float)
-        result[algebraic] = rates[algebraic]
-        return result
+        values = np.where(c.differential[c.jac_cols], j1, j0)
+        return sp.csc_matrix((values, (c.jac_rows, c.jac_cols)), shape=(self.n, self.n))
 
     def decide_modes(self, t, y, yp, recorder, initial=False):
         """Run every block's transition rule on one consistent state until no mode changes."""
         if not self.deciders:
             return y, yp
         history = []
+        stored_before = None
         for _ in range(MAX_MODE_ITERATIONS):
             observed = self.observe(t, y, yp)
+            if stored_before is not None:
+                self._book_projection_loss(y, stored_before, observed)
             changes = []
             for path, component in self.deciders:
                 new = component.transition(ModeState(self, path, t, observed, initial))
@@ -224,11 +248,25 @@ class Runtime:
                 history.append(path)
             self.share_redundant_locks(t, y, yp, before)
             self._record_changes(t, before)
+            if not initial:  # the stored energy as the new modes count it
+                stored_before = self.observe(t, y, yp)[self.compiled.energy_columns[0]]
             y, yp = self.project(t, y, yp, keep_required=initial)
         blocks = sorted(set(history))
         raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
                            f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
                            recorder)
+
+    def _book_projection_loss(self, y, stored_before, observed):
+        """Book the stored energy that a projection after a mode change removed as dissipated
+        (both counted with the new modes: a stored energy that the mode change itself redefines,
+        a hard stop's contact spring, is not a loss).
+
+        A clutch locks with its slip inside the velocity band, not exactly at zero; the
+        momentum-conserving projection onto the lock removes 1/2 J_eff w^2, the energy that the
+        friction turns into heat in the last instant of the slip."""
+        loss = stored_before - observed[self.compiled.energy_columns[0]]
+        if loss > 0.0:
+            y[self.compiled.accumulators[1]] += loss
 
     def _record_changes(self, t, before):
         for index in np.flatnonzero(self.m != before):

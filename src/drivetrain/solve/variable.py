@@ -79,7 +79,7 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
         nonlocal base_nfev, base_njev
         base_nfev, base_njev = stats["nfev"], stats["njev"]
         solver = sksundae.ida.IDA(residual, **options)
-        solver.init_step(t, y, runtime.algebraic_rates(t, y, yp))
+        solver.init_step(t, *runtime.restart_point(t, y, yp, rtol, tolerances))
         stats["restarts"] += 1
         return solver
 

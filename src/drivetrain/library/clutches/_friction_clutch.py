@@ -43,6 +43,11 @@ from drivetrain.core import Component, Rotational
 LOCKED, FORWARD, REVERSE, INITIAL, SHARED = 0, 1, -1, 2, 3
 BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events are located
 ROUND_OFF_ACCELERATION = 1e-9  # rad/s^2 (m/s^2): slip accelerations below this are round-off
+# The torque (force) a locked one-way part may carry past its limit before it lets go.  Not
+# exactly zero: a one-way lock that starts carrying no torque (at rest at t = 0) must see its
+# release as a sign change of its event function, and the integrator's error in the held
+# torque near the release must not make the release and re-lock alternate.
+ONE_WAY_RELEASE = 1e-6  # N*m (N)
 STATE_LABELS = {LOCKED: "locked", FORWARD: "forward", REVERSE: "reverse",
                 INITIAL: "initial unlocked", SHARED: "locked by others"}
 
@@ -86,11 +91,13 @@ class FrictionClutchBase(Component):
         b.equation(getattr(F, self.through) + t)
         state = b.mode("state", LOCKED if self.starts_locked() else INITIAL, labels=STATE_LABELS,
                        log=False)
-        b.mode("breakaway", 0, log=False)
+        breakaway = b.mode("breakaway", 0, log=False)
         tau_k, tau_plus, tau_minus, drag, engagement = self.friction(b, w)
         # a clutch that is not engaged holds no static torque either
         tau_plus = ca.if_else(engagement > 0, tau_plus, 0.0)
         tau_minus = ca.if_else(engagement > 0, tau_minus, 0.0)
+        if self.is_one_way():
+            tau_minus = tau_minus - ONE_WAY_RELEASE
         locked = state == LOCKED
         # the mode signal M: 0 for initial unlocked and for a lock that others carry
         direction = ca.if_else(ca.logic_or(state == INITIAL, state == SHARED), 0.0, state)
@@ -112,8 +119,13 @@ class FrictionClutchBase(Component):
         # follows the sign of its slip, once the slip is past the band on the other side (so
         # that a slip that is zero but for round-off does not make M flicker)
         reversal = ca.if_else(engagement > 0, w, w + direction * tolerance)
+        # just after a break-away the slip sits at zero, where its sign is round-off: a slip
+        # that turns back inside the band is caught on the band's edge instead
+        reversal = ca.if_else(breakaway == 1, 1.0, reversal)
         shared = state == SHARED  # no event of its own: the runtime re-tests it at every event
-        b.zero_crossing(ca.if_else(shared, 1.0, ca.if_else(locked, t - tau_plus, reversal)),
+        # a locked one-way part holds any torque above its lower limit: no upper limit
+        upper = 1.0 if self.is_one_way() else t - tau_plus
+        b.zero_crossing(ca.if_else(shared, 1.0, ca.if_else(locked, upper, reversal)),
                         "slip reversal / upper static limit")
         b.zero_crossing(ca.if_else(shared, 1.0,
                                    ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance)),

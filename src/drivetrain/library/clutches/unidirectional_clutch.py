@@ -9,14 +9,8 @@ NEGATIVE = "from_hub_to_ring_for_negative_rotation"
 # bookkeeping and the hysteresis of a free-wheeling slip's sign, so it is kept tiny: the slip
 # is reset to zero from at most this value when the clutch locks.
 TOLERANCE = 1e-9  # rad/s
-# The torque the locked clutch may carry against its transmitting direction before it lets go.
-# Not exactly zero: a clutch that locks carrying no torque (at rest at the start) must still
-# see the release as a sign change of its event function t + RELEASE, and the integrator's
-# error in t near the release must not make the state machine release and re-lock over and
-# over (with 0 or 1e-9 N*m and tight tolerances it does, thousands of times: the release is
-# found on the integrator's t, the re-lock test on the consistent state).  HOLD stands for
-# "no limit" in the transmitting direction.
-RELEASE = 1e-6  # N*m
+# HOLD stands for "no limit" in the transmitting direction.  (The base lets the locked
+# clutch go once the held torque is ONE_WAY_RELEASE past zero: see _friction_clutch.)
 HOLD = 1e20     # N*m
 
 
@@ -56,7 +50,7 @@ class UnidirectionalClutch(FrictionClutchBase):
     image: locked with w = 0 while the hub is held back against the ring (t <= 0), free with
     w > 0.  No friction, so no power is dissipated: free, t = 0; locked, w = 0.  (The release
     happens once the held torque is RELEASE = 1e-6 N*m past zero, and a lock from a
-    free-wheeling slip within TOLERANCE = 1e-9 rad/s of zero: numerical margins, see below.)
+    free-wheeling slip within TOLERANCE = 1e-9 rad/s of zero: numerical margins.)
 
     Built on FrictionClutchBase as its one-way part alone (zero friction, never engaged): its
     base/follower are (H, R) for positive rotation and (R, H) for negative, so that the slip it
@@ -96,6 +90,6 @@ class UnidirectionalClutch(FrictionClutchBase):
 
     def friction(self, b, w):
         # no friction; the one-way part holds any torque in the transmitting direction
-        # (HOLD stands for no limit) and lets go below -RELEASE.  It is "engaged" (can lock)
+        # (HOLD stands for no limit) and lets go below zero.  It is "engaged" (can lock)
         # always, so that the state machine tests locking at zero slip itself.
-        return 0.0, HOLD, -RELEASE, 0.0, 1.0
+        return 0.0, HOLD, 0.0, 0.0, 1.0
