@@ -80,13 +80,20 @@ class FrictionClutchBase(Component):
         raise TypeError(f"{type(self).__name__} declares no friction")
 
     def build(self, b):
-        B, F = b.port("B"), b.port("F")
+        self.build_friction(b, b.port("B"), b.port("F"))
+
+    def build_friction(self, b, B, F, *, log=True, dissipation="power_dissipated"):
+        """The clutch between B and F: objects with the ``across`` and ``through`` attributes
+        (ports, or, for a block that uses the clutch as one of its parts, the velocities and
+        the clutch's shares of its port torques).  ``log``: whether the slip and torque
+        variables are logged; ``dissipation``: the name of the logged dissipated power.
+        Returns the dissipated power."""
         domain = self.ports[0].domain
         speed_unit, force_unit = domain.across_unit, domain.through_unit
         w_B, w_F = getattr(B, self.across), getattr(F, self.across)
-        w = b.variable(self.across, speed_unit)
+        w = b.variable(self.across, speed_unit, log=log)
         b.equation(w - (w_F - w_B))
-        t = b.variable(self.through, force_unit)
+        t = b.variable(self.through, force_unit, log=log)
         b.equation(getattr(B, self.through) - t)
         b.equation(getattr(F, self.through) + t)
         state = b.mode("state", LOCKED if self.starts_locked() else INITIAL, labels=STATE_LABELS,
@@ -110,7 +117,8 @@ class FrictionClutchBase(Component):
         b.output("tau_plus", tau_plus, force_unit, log=False)
         b.output("tau_minus", tau_minus, force_unit, log=False)
         b.output("engagement", engagement, "1", log=False)
-        b.output("power_dissipated", ca.if_else(locked, 0.0, -t * w), "W")
+        dissipated = ca.if_else(locked, 0.0, -t * w)
+        b.output(dissipation, dissipated, "W")
         if self.mode_port:
             b.equation(b.port(self.mode_port).u - direction)
         else:
@@ -131,7 +139,8 @@ class FrictionClutchBase(Component):
                                    ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance)),
                         "velocity band / lower static limit")
         b.zero_crossing(engagement, "engagement")
-        b.energy(dissipated=ca.if_else(locked, 0.0, -t * w))
+        b.energy(dissipated=dissipated)
+        return dissipated
 
     # ---- the state machine -------------------------------------------------------------
     # a lock whose constraint the others already impose is "locked by others": no constraint,

@@ -1,5 +1,7 @@
 """Unidirectional Clutch: an ideal one-way (ring-hub) clutch."""
 
+from types import SimpleNamespace
+
 from drivetrain.core import Choice, Rotational
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 
@@ -14,31 +16,6 @@ TOLERANCE = 1e-9  # rad/s
 HOLD = 1e20     # N*m
 
 
-class _Mapped:
-    """The builder as FrictionClutchBase sees it: its base/follower ports B and F are this
-    block's hub and ring (in the order the transmission direction asks for), and the internal
-    slip and torque variables are not logged (the block logs w and t in its own convention)."""
-
-    def __init__(self, b, ports, hidden):
-        self._b, self._ports, self._hidden = b, ports, hidden
-
-    def port(self, name):
-        return self._ports[name] if name in self._ports else self._b.port(name)
-
-    def variable(self, name, unit, **options):
-        if name in self._hidden:
-            options["log"] = False
-        return self._b.variable(name, unit, **options)
-
-    def __getattr__(self, name):
-        return getattr(self._b, name)
-
-
-class _Port:
-    def __init__(self, **symbols):
-        self.__dict__.update(symbols)
-
-
 class UnidirectionalClutch(FrictionClutchBase):
     """Ideal one-way clutch between the hub H and the ring R; slip w = w_H - w_R.
 
@@ -49,7 +26,7 @@ class UnidirectionalClutch(FrictionClutchBase):
     would have to pull: t < 0), after which w < 0.  ``..._for_negative_rotation`` is the mirror
     image: locked with w = 0 while the hub is held back against the ring (t <= 0), free with
     w > 0.  No friction, so no power is dissipated: free, t = 0; locked, w = 0.  (The release
-    happens once the held torque is RELEASE = 1e-6 N*m past zero, and a lock from a
+    happens once the held torque is ONE_WAY_RELEASE = 1e-6 N*m past zero, and a lock from a
     free-wheeling slip within TOLERANCE = 1e-9 rad/s of zero: numerical margins.)
 
     Built on FrictionClutchBase as its one-way part alone (zero friction, never engaged): its
@@ -82,9 +59,8 @@ class UnidirectionalClutch(FrictionClutchBase):
         positive = b.option("transmission_direction") == POSITIVE
         # the internal through variables are the torques at the mapped ports
         base, follower = (hub, ring) if positive else (ring, hub)
-        ports = {"B": _Port(slip=base.w, torque=base.t),
-                 "F": _Port(slip=follower.w, torque=follower.t)}
-        super().build(_Mapped(b, ports, hidden=(self.across, self.through)))
+        self.build_friction(b, SimpleNamespace(slip=base.w, torque=base.t),
+                            SimpleNamespace(slip=follower.w, torque=follower.t), log=False)
         b.output("w", hub.w - ring.w, "rad/s")
         b.output("t", hub.t, "N*m")
 

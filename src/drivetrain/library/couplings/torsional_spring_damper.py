@@ -2,6 +2,7 @@
 stops in parallel between a rod and a case."""
 
 import math
+from types import SimpleNamespace
 
 import casadi as ca
 
@@ -12,32 +13,6 @@ from drivetrain.library.foundation.rotational.rotational_hard_stop import (
 
 COMPLIANT = {"hard_stop_model": "compliant_hard_stops"}
 CONTACT_LABELS = {FREE: "free", UPPER: "upper contact", LOWER: "lower contact"}
-
-
-class _Mapped:
-    """The builder as FrictionClutchBase sees it: its base B is the case C and its follower F
-    the rod R, the through variables it writes being the friction's share of the port torques;
-    its power_dissipated output is renamed (the block logs the total) and its outputs are kept
-    in ``captured``."""
-
-    def __init__(self, b, ports, renamed):
-        self._b, self._ports, self._renamed = b, ports, renamed
-        self.captured = {}
-
-    def port(self, name):
-        return self._ports[name] if name in self._ports else self._b.port(name)
-
-    def output(self, name, expr, unit, **options):
-        self.captured[name] = expr
-        return self._b.output(self._renamed.get(name, name), expr, unit, **options)
-
-    def __getattr__(self, name):
-        return getattr(self._b, name)
-
-
-class _Port:
-    def __init__(self, **symbols):
-        self.__dict__.update(symbols)
 
 
 class TorsionalSpringDamper(FrictionClutchBase):
@@ -145,10 +120,10 @@ class TorsionalSpringDamper(FrictionClutchBase):
         # base B (the case) and follower F (the rod), t_B and t_F being the friction's shares
         # of the port torques: t_R = parallel - t_fr, t_C = -t_R.
         parallel = b.variable("parallel_torque", "N*m", log=False)
-        ports = {"B": _Port(w=case.w, friction_torque=case.t + parallel),
-                 "F": _Port(w=rod.w, friction_torque=rod.t - parallel)}
-        mapped = _Mapped(b, ports, {"power_dissipated": "friction_power_dissipated"})
-        super().build(mapped)
+        friction_power = self.build_friction(
+            b, SimpleNamespace(w=case.w, friction_torque=case.t + parallel),
+            SimpleNamespace(w=rod.w, friction_torque=rod.t - parallel),
+            dissipation="friction_power_dissipated")
         stored = 0.5 * p.restoring_spring_stiffness * phi * phi
         damper = p.viscous_friction_coefficient * w
         dissipated = damper * w
@@ -181,7 +156,7 @@ class TorsionalSpringDamper(FrictionClutchBase):
         else:
             b.equation(parallel - (p.restoring_spring_stiffness * phi + damper))
         b.energy(stored=stored, dissipated=dissipated)
-        b.output("power_dissipated", dissipated + mapped.captured["power_dissipated"], "W")
+        b.output("power_dissipated", dissipated + friction_power, "W")
 
     def transition(self, state):
         changes = super().transition(state) or {}
