@@ -197,9 +197,12 @@ def test_energy_of_the_last_instant_of_slip_is_booked_as_dissipated():
     assert balance["dissipated"][-1] == pytest.approx(50.0 - 50.0 / 3.0, rel=1e-9)
 
 
-def test_dissipated_power_and_energy_balance_through_lock_and_unlock():
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_dissipated_power_and_energy_balance_through_lock_and_unlock(settings):
     model = reversal_model(2.0, 3.0)
-    result = model.simulate(stop_time=1.0, relative_tolerance=1e-9, absolute_tolerance=1e-12)
+    result = model.simulate(stop_time=1.0, relative_tolerance=1e-9, absolute_tolerance=1e-12,
+                            **settings)
+    assert len(state_changes(result)) == 3  # initial decision, lock at reversal, break-away
     slipping = result["c.M"] != 0
     expected = np.abs(result["c.S"] * 2.0)
     assert np.allclose(result["c.power_dissipated"][slipping], expected[slipping], rtol=1e-6)
