@@ -712,3 +712,25 @@ def test_signals_of_the_right_dimension_drive_physical_ports():
     model.add("c", "Constant", value=1.5)
     model.connect("c.out", "cmd.in")
     model.compile()
+
+
+@pytest.mark.parametrize("expression, value", [("sqrt(u1)", 2.0), ("log(u1)", math.log(4.0)),
+                                               ("1/u1", 0.25)])
+def test_signals_get_their_values_before_the_initial_solve(expression, value):
+    # signal unknowns start at 0, where sqrt, log and 1/u are singular or undefined; the
+    # initialisation first computes what follows from one equation each (the constant 4,
+    # then the expression), so the run starts from the right torque
+    model = dt.Model("start")
+    model.add("four", "Constant", value=4.0)
+    model.add("cmd", "Expression", expression=expression, unit="N*m")
+    model.add("motor", "IdealTorqueSource")
+    model.add("rotor", "Inertia", inertia=2.0)
+    model.add("ground", "MechanicalRotationalReference")
+    model.connect("four.out", "cmd.in1")
+    model.connect("cmd.out", "motor.S")
+    model.connect("motor.R", "rotor.I")
+    model.connect("motor.C", "ground.W")
+    for settings in ({"solver": "variable"}, {"solver": "fixed", "fixed_step": 1e-3}):
+        result = model.simulate(stop_time=1.0, **settings)
+        assert result["cmd.out"] == pytest.approx(np.full(len(result.time), value), rel=1e-12)
+        assert result["rotor.w"][-1] == pytest.approx(value / 2.0, rel=1e-9)

@@ -140,6 +140,99 @@ def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations
         + "; ".join(labels or ["(the iteration did not converge)"]))
 
 
+def forward_substitution(runtime, t, y, yp, iterations=20):
+    """A better starting point for the initial solve: the algebraic unknowns that follow from
+    one equation each, given what is known, in the order they can be computed.
+
+    The differential unknowns count as known (their start values); an equation without rates
+    whose only unknown left is one algebraic z is solved for z by Newton steps (slopes from
+    the Jacobian, or by finite differences where it cannot be evaluated); z then counts as
+    known.  All equations of one layer
+    step together.  Signal sources feeding ``sqrt(u)`` or a load ``max(N, 0)`` get their
+    values so before the full solve, which would otherwise start from z = 0, where such
+    equations are singular.  An unknown whose iteration does not converge keeps its guess;
+    a residual that cannot be evaluated ends the substitution there."""
+    c = runtime.compiled
+    y = np.array(y, dtype=float)
+    # where the unknowns not computed yet stand while a layer is evaluated: away from zero, so
+    # that the equations of later layers can be evaluated (their values do not matter)
+    generic = np.where(c.differential, y, 0.5 + np.linspace(0.0, 1.0, c.n))
+    try:
+        uses_rates = _rows_with_rates(runtime, t, generic, yp)
+    except (ArithmeticError, ValueError):
+        return y
+    known = np.array(c.differential, dtype=bool)
+    columns = [[] for _ in range(c.n)]
+    for row, col in zip(c.jac_rows, c.jac_cols):
+        columns[row].append(col)
+    done = uses_rates
+    entry = {(row, col): k for k, (row, col) in enumerate(zip(c.jac_rows, c.jac_cols))}
+    while True:
+        layer = {}
+        for row in np.flatnonzero(~done):
+            unknown = {col for col in columns[row] if not known[col]}
+            if len(unknown) == 1:
+                layer.setdefault(unknown.pop(), row)
+        if not layer:
+            return y
+        cols = np.fromiter(layer, dtype=int)
+        rows = np.fromiter(layer.values(), dtype=int)
+        point = np.where(known, y, generic)
+        point[cols] = y[cols]  # Newton starts from the guesses, where they can be evaluated
+        try:
+            usable = np.all(np.isfinite(runtime.residual(t, point, yp)))
+        except (ArithmeticError, ValueError):
+            usable = False
+        if not usable:
+            guessed = y[cols] != 0.0  # else from a guess other than the default 0
+            point[cols] = np.where(guessed, y[cols], generic[cols])
+        try:
+            entries = np.array([entry[(r, k)] for r, k in zip(rows, cols)])
+            _newton_on_layer(runtime, t, point, yp, rows, cols, entries, iterations)
+            F = runtime.residual(t, point, yp)[rows]
+        except (ArithmeticError, ValueError):
+            return y
+        solved = np.isfinite(F) & (np.abs(F) <= 1e-8 * (1 + np.abs(point[cols])))
+        y[cols[solved]] = point[cols[solved]]
+        known[cols] = True
+        done[rows] = True
+
+
+def _rows_with_rates(runtime, t, generic, yp):
+    """The equations that involve a derivative, from dF/dy' at a generic point (the algebraic
+    unknowns away from zero, where a square root or a division is regular)."""
+    c = runtime.compiled
+    j0 = runtime.jacobian(t, generic, yp, 0.0)
+    j1 = runtime.jacobian(t, generic, yp, 1.0) - j0
+    uses_rates = np.zeros(c.n, dtype=bool)
+    uses_rates[c.jac_rows[j1 != 0.0]] = True
+    return uses_rates
+
+
+def _newton_on_layer(runtime, t, y, yp, rows, cols, entries, iterations):
+    """Newton steps on the equations ``rows`` for their unknowns ``cols`` (entries: where
+    dF[row]/dy[col] is in the Jacobian's values); the slopes by finite differences where the
+    Jacobian cannot be evaluated."""
+    for _ in range(iterations):
+        F = runtime.residual(t, y, yp)[rows]
+        if np.all(np.abs(F) <= 1e-12 * (1 + np.abs(y[cols]))):
+            return
+        try:
+            slope = runtime.jacobian(t, y, yp, 0.0)[entries]
+        except (ArithmeticError, ValueError):
+            slope = np.full(len(rows), np.nan)
+        estimate = ~np.isfinite(slope)
+        if estimate.any():
+            delta = 1e-7 * (1.0 + np.abs(y[cols]))
+            ahead = y.copy()
+            ahead[cols] += delta
+            slope[estimate] = ((runtime.residual(t, ahead, yp)[rows] - F) / delta)[estimate]
+        usable = np.isfinite(F) & np.isfinite(slope) & (slope != 0.0)
+        if not usable.any():
+            return
+        y[cols[usable]] -= F[usable] / slope[usable]
+
+
 def _max_abs_diag(H):
     diagonal = H.diagonal() if hasattr(H, "diagonal") else np.diag(H)
     return float(np.max(np.abs(diagonal))) if diagonal.size else 0.0

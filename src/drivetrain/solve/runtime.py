@@ -10,7 +10,7 @@ import numpy as np
 
 from ..core.component import Component
 from ..errors import SimulationError
-from .initialize import Problem, RedundantMusts, conflict, solve_consistent
+from .initialize import Problem, RedundantMusts, conflict, forward_substitution, solve_consistent
 
 MAX_MODE_ITERATIONS = 20
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
@@ -136,6 +136,7 @@ class Runtime:
         musts = [k for k, must in enumerate(self.musts) if must]
         guesses = [k for k, must in enumerate(self.musts) if not must]
         before = self.m.copy()
+        self.y = forward_substitution(self, self.t0, self.y, self.yp)
         self.share_redundant_locks(self.t0, self.y, self.yp, before)
         self._record_changes(self.t0, before)
         y, yp = self._solve_keeping(self.t0, self.y, self.yp, musts,
