@@ -176,7 +176,7 @@ def test_stop_time_override_is_validated(tmp_path):
     (["simulate"], "invalid choice: 'simulate'"),
     (["examples", "Oscilator"], "did you mean 'Oscillator'"),
     (["examples", "--list", "Oscillator"], "either --list or"),
-    (["update", "old.yaml", "-o", "new.yaml"], "drivetrain update: not available yet"),
+    (["update", "MODEL", "-o", "MODEL"], "same file as an input"),
 ])
 def test_usage_errors_exit_2(tmp_path, args, part):
     model = write(tmp_path, OSCILLATOR)

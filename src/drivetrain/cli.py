@@ -109,8 +109,14 @@ def build_parser():
     describe.add_argument("--json", action="store_true", help="print JSON")
     describe.set_defaults(handler=command_describe)
 
-    update = commands.add_parser("update", help="convert a first-generation model file")
-    update.add_argument("arguments", nargs=argparse.REMAINDER)
+    update = commands.add_parser(
+        "update", help="convert a first-generation (format_version 1) model or library file")
+    update.add_argument("model", metavar="OLD.yaml")
+    update.add_argument("-o", "--output", required=True, metavar="NEW.yaml",
+                        help="the converted (format_version 2) file")
+    update.add_argument("--library", action="append", default=[],
+                        metavar="OLD_LIB.yaml=NEW_LIB.yaml",
+                        help="a first-generation library the model uses and its converted file")
     update.set_defaults(handler=command_update)
 
     examples = commands.add_parser("examples", help="list or run the bundled examples")
@@ -594,9 +600,27 @@ def _number(value):
 
 # ---- update and examples --------------------------------------------------------------------
 def command_update(args):
-    print("drivetrain update: not available yet; converting first-generation (format_version "
-          "1) model files comes in a later version", file=sys.stderr)
-    return USAGE_ERROR
+    from .update import update_file
+
+    pairs = []
+    for text in args.library:
+        old, sep, new = text.partition("=")
+        if not sep or not old or not new:
+            raise UsageError(f"--library {text!r}: write --library OLD_LIB.yaml=NEW_LIB.yaml")
+        pairs.append((old, new))
+    sources = [args.model] + [p for pair in pairs for p in pair]
+    if any(os.path.abspath(args.output) == os.path.abspath(p) for p in sources):
+        raise UsageError(f"-o {args.output!r} is the same file as an input; the conversion "
+                         "never overwrites its sources")
+    try:
+        kind, warnings = update_file(args.model, args.output, pairs)
+    except ModelError as problem:  # its lines name their own files (model, library, output)
+        raise Failed(problem_lines(problem)) from None
+    _print_lines(warnings)
+    count = (f" ({len(warnings)} warning{'s' if len(warnings) != 1 else ''})" if warnings
+             else "")
+    print(f"{args.model}: first-generation {kind} converted to {args.output}{count}")
+    return OK
 
 
 def command_examples(args):
