@@ -679,6 +679,25 @@ def test_torque_converter_stops_when_the_impeller_turns_backwards():
         assert partial["tc.I.w"][-1] >= -1e-6
 
 
+def test_a_limit_broken_at_the_start_stops_the_run_at_the_start():
+    """The impeller already turning backwards at t = 0: the error names t = 0 and the result
+    keeps the one row of the start."""
+    model = dt.Model("back")
+    model.add("tc", "TorqueConverter")
+    model.add("ground", "MechanicalRotationalReference")
+    model.add("cmd", "Constant", value=-5.0, unit="rad/s")
+    model.add("src", "IdealAngularVelocitySource")
+    model.connect("cmd.out", "src.S")
+    model.connect("src.R", "tc.I")
+    model.connect("src.C", "ground.W", "tc.T")
+    for solver in SOLVERS:
+        with pytest.raises(dt.SimulationError, match="at t = 0 s") as info:
+            run(model, solver, 1.0, 0.01)
+        partial = info.value.partial_result
+        assert list(partial.time) == [0.0]
+        assert partial["tc.I.w"][0] == pytest.approx(-5.0)
+
+
 # ==== Variable Ratio Transmission ============================================================
 
 VRT = {

@@ -128,6 +128,7 @@ class Model(Network):
             from ..solve.fixed import run_fixed
 
             recorder.add(runtime.t0, runtime.y, runtime.yp)
+            runtime.check_guards(runtime.t0, runtime.y, runtime.yp, recorder)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
                       settings["nonlinear_iterations"], settings["output_interval"])
 

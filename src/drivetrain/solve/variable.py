@@ -86,6 +86,7 @@ def run_variable(runtime, recorder, stop_time, rtol, atol, max_step, output_time
     t = runtime.t0
     y, yp = runtime.y.copy(), runtime.yp.copy()
     recorder.add(t, y, yp)
+    runtime.check_guards(t, y, yp, recorder)  # a limit already broken at the start
     solver = start(t, y, yp)
     grid = [x for x in output_times if x > t]
     pending_events = sorted(x for x in set(time_events) if t < x <= stop_time)
