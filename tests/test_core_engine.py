@@ -302,6 +302,33 @@ def test_failure_during_run_keeps_results_up_to_it():
     assert partial["J.w"][-1] == pytest.approx(3.0, rel=1e-3)
 
 
+def test_no_consistent_state_after_an_event_keeps_results_up_to_it(monkeypatch):
+    # a state that cannot be made consistent after an event (forced here at the torque step
+    # at t = 0.5 s) stops the run as a SimulationError that keeps the rows before it; at the
+    # start, with nothing computed yet, it stays an InitializationError
+    from drivetrain.solve.runtime import Runtime
+
+    def refuse(self, t, y, yp, keep_required=False):
+        raise dt.InitializationError(f"no consistent state at t = {t:g} s (test)")
+
+    model = dt.Model("stepped")
+    model.add("src", "IdealTorqueSource")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("J", "Inertia", inertia=0.5)
+    model.add("T", "Step", step_time=0.5, initial_value=0.0, final_value=3.0, unit="N*m")
+    model.connect("T.out", "src.S")
+    model.connect("src.R", "J.I")
+    model.connect("src.C", "g.W")
+    monkeypatch.setattr(Runtime, "project", refuse)
+    with pytest.raises(dt.SimulationError, match="no consistent state at t = 0.5 s") as info:
+        model.simulate(stop_time=1.0)
+    assert info.value.partial_result.time[-1] == pytest.approx(0.5, abs=2e-3)
+    monkeypatch.setattr(Runtime, "initialize", lambda self, recorder: refuse(self, 0, 0, 0))
+    with pytest.raises(dt.InitializationError, match="t = 0 s") as info:
+        model.simulate(stop_time=1.0)
+    assert not isinstance(info.value, dt.SimulationError)
+
+
 def test_energy_balance_of_a_driven_network():
     model = dt.Model("driven")
     model.add("src", "IdealTorqueSource")

@@ -15,7 +15,7 @@ import numbers
 
 import numpy as np
 
-from ..errors import ModelError
+from ..errors import InitializationError, ModelError
 from .network import Network, flatten
 
 SIMULATION_DEFAULTS = {
@@ -101,6 +101,12 @@ class Model(Network):
         recorder = Recorder(runtime, self.log if log is None else log, progress=progress)
         try:
             self._run(runtime, recorder, flat, settings)
+        except InitializationError as problem:
+            if not recorder.times:  # no consistent start: nothing to keep
+                raise
+            # no consistent state after an event: the run stops there, keeping what it computed
+            raise runtime.failure(f"simulation of {self.name!r} stopped: {problem}",
+                                  recorder) from None
         except ModelError:
             raise
         except (ArithmeticError, ValueError, FloatingPointError, RuntimeError,
