@@ -734,3 +734,19 @@ def test_signals_get_their_values_before_the_initial_solve(expression, value):
         result = model.simulate(stop_time=1.0, **settings)
         assert result["cmd.out"] == pytest.approx(np.full(len(result.time), value), rel=1e-12)
         assert result["rotor.w"][-1] == pytest.approx(value / 2.0, rel=1e-9)
+
+
+def test_a_ramp_starting_at_the_start_time_has_its_slope_from_the_first_instant():
+    # a velocity source following a ramp that starts at t = 0 accelerates an inertia at the
+    # ramp's slope from t = 0 on (not at half of it, the one-sided derivative of a kink)
+    model = dt.Model("ramp")
+    model.add("cmd", "Ramp", slope=10.0, unit="rad/s")
+    model.add("src", "IdealAngularVelocitySource")
+    model.add("J", "Inertia", inertia=2.0)
+    model.add("g", "MechanicalRotationalReference")
+    model.connect("cmd.out", "src.S")
+    model.connect("src.R", "J.I")
+    model.connect("src.C", "g.W")
+    for settings in ({"solver": "variable"}, {"solver": "fixed", "fixed_step": 1e-3}):
+        result = model.simulate(stop_time=0.5, **settings)
+        assert result["J.I.t"] == pytest.approx(np.full(len(result.time), 20.0), rel=1e-9)

@@ -27,7 +27,9 @@ class Ramp(Component):
         return self.values["unit"]
 
     def build(self, b):
-        elapsed = ca.fmax(b.time - b.p.start_time, 0.0)
+        # if_else, not fmax: at t = start_time the slope is the one after the kink (fmax's
+        # derivative there is 1/2, which would start the run with half the rate)
+        elapsed = ca.if_else(b.time < b.p.start_time, 0.0, b.time - b.p.start_time)
         emit(b, self, b.p.initial_output + b.p.slope * elapsed)
 
     def time_events(self, stop_time):
