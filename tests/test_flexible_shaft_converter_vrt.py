@@ -660,16 +660,23 @@ def test_torque_converter_launch_energy_balance(solver):
     assert lagged["load.w"][-1] == pytest.approx(plain["load.w"][-1], rel=1e-2)
 
 
-def test_torque_converter_stops_when_the_impeller_turns_backwards():
-    """Impeller speed ramped down through zero at t = 0.5 s (turbine held)."""
+def impeller_driven(command, **values):
+    """A torque converter whose impeller follows the velocity ``command`` (a signal block type
+    with its values), the turbine held."""
     model = dt.Model("back")
     model.add("tc", "TorqueConverter")
     model.add("ground", "MechanicalRotationalReference")
-    model.add("cmd", "Ramp", slope=-100.0, initial_output=50.0, unit="rad/s")
+    model.add("cmd", command, unit="rad/s", **values)
     model.add("src", "IdealAngularVelocitySource")
     model.connect("cmd.out", "src.S")
     model.connect("src.R", "tc.I")
     model.connect("src.C", "ground.W", "tc.T")
+    return model
+
+
+def test_torque_converter_stops_when_the_impeller_turns_backwards():
+    """Impeller speed ramped down through zero at t = 0.5 s (turbine held)."""
+    model = impeller_driven("Ramp", slope=-100.0, initial_output=50.0)
     for solver in SOLVERS:
         with pytest.raises(dt.SimulationError) as info:
             run(model, solver, 1.0, 0.01)
@@ -682,14 +689,7 @@ def test_torque_converter_stops_when_the_impeller_turns_backwards():
 def test_a_limit_broken_at_the_start_stops_the_run_at_the_start():
     """The impeller already turning backwards at t = 0: the error names t = 0 and the result
     keeps the one row of the start."""
-    model = dt.Model("back")
-    model.add("tc", "TorqueConverter")
-    model.add("ground", "MechanicalRotationalReference")
-    model.add("cmd", "Constant", value=-5.0, unit="rad/s")
-    model.add("src", "IdealAngularVelocitySource")
-    model.connect("cmd.out", "src.S")
-    model.connect("src.R", "tc.I")
-    model.connect("src.C", "ground.W", "tc.T")
+    model = impeller_driven("Constant", value=-5.0)
     for solver in SOLVERS:
         with pytest.raises(dt.SimulationError, match="at t = 0 s") as info:
             run(model, solver, 1.0, 0.01)

@@ -720,16 +720,9 @@ def test_signals_get_their_values_before_the_initial_solve(expression, value):
     # signal unknowns start at 0, where sqrt, log and 1/u are singular or undefined; the
     # initialisation first computes what follows from one equation each (the constant 4,
     # then the expression), so the run starts from the right torque
-    model = dt.Model("start")
+    model = torque_network("Expression", expression=expression, unit="N*m")
     model.add("four", "Constant", value=4.0)
-    model.add("cmd", "Expression", expression=expression, unit="N*m")
-    model.add("motor", "IdealTorqueSource")
-    model.add("rotor", "Inertia", inertia=2.0)
-    model.add("ground", "MechanicalRotationalReference")
     model.connect("four.out", "cmd.in1")
-    model.connect("cmd.out", "motor.S")
-    model.connect("motor.R", "rotor.I")
-    model.connect("motor.C", "ground.W")
     for settings in ({"solver": "variable"}, {"solver": "fixed", "fixed_step": 1e-3}):
         result = model.simulate(stop_time=1.0, **settings)
         assert result["cmd.out"] == pytest.approx(np.full(len(result.time), value), rel=1e-12)
