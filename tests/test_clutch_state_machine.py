@@ -294,3 +294,27 @@ def test_two_locked_clutches_in_series_through_a_massless_node(settings):
     tolerance = 1e-6 if settings["solver"] == "variable" else 5e-3
     assert result["J2.w"][-1] == pytest.approx(0.9 + 2.0 * 0.4, abs=tolerance)
     assert result["J1.w"][-1] == pytest.approx(3.3, abs=tolerance)
+
+
+def test_a_lock_between_two_prescribed_motions_is_a_clear_error():
+    # both sides follow velocity sources (10 rad/s and 10 t): when the slip reaches the band at
+    # t = 1 - 1e-4 s (the fixed step: reverses at t = 1 s) the lock would be "locked by others"
+    # (the sources fix both velocities), yet they drive the slip on: no clutch can hold that,
+    # and the run says so, keeping its rows
+    model = dt.Model("prescribed")
+    model.add("g", "MechanicalRotationalReference")
+    model.add("c", "FundamentalFrictionClutch")
+    for side, port, slope, start in (("a", "c.B", 0.0, 10.0), ("b", "c.F", 10.0, 0.0)):
+        model.add(f"{side}_cmd", "Ramp", slope=slope, initial_output=start, unit="rad/s")
+        model.add(f"{side}_src", "IdealAngularVelocitySource")
+        model.connect(f"{side}_cmd.out", f"{side}_src.S")
+        model.connect(f"{side}_src.C", "g.W")
+        model.connect(f"{side}_src.R", port)
+    signals(model, tK=5.0)
+    for settings in SOLVERS:
+        with pytest.raises(dt.SimulationError, match="'c': locks at t = (0.9999|1) s") as info:
+            model.simulate(stop_time=2.0, **settings)
+        assert "prescribe" in str(info.value) and "10 (rad/s)/s" in str(info.value)
+        partial = info.value.partial_result
+        assert 0.997 <= partial.time[-1] <= 1.0
+        assert np.all(partial["c.M"][partial.time > 0] == -1)

@@ -39,6 +39,7 @@ negative (it lets go when the torque it carries would push the slip forward).
 import casadi as ca
 
 from drivetrain.core import Component, Rotational
+from drivetrain.errors import InitializationError
 
 LOCKED, FORWARD, REVERSE, INITIAL, SHARED = 0, 1, -1, 2, 3
 BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events are located
@@ -154,12 +155,24 @@ class FrictionClutchBase(Component):
     def transition(self, state):
         mode = int(state.mode("state"))
         if mode == SHARED:
-            return None
+            return self._when_locked_by_others(state)
         if mode == INITIAL:
             return self._initial(state)
         if mode == LOCKED:
             return self._when_locked(state)
         return self._when_slipping(state, mode)
+
+    def _when_locked_by_others(self, state):
+        # the others impose the lock only if they keep the slip from accelerating; a slip that
+        # they drive (both sides' motions prescribed, e.g. by velocity sources) no clutch can hold
+        if abs(state["a"]) > ROUND_OFF_ACCELERATION:
+            raise InitializationError(
+                f"{self.where()}: locks at t = {state.t:g} s between motions that other blocks "
+                f"prescribe (its slip accelerates at {state['a']:g} "
+                f"({self.ports[0].domain.across_unit})/s whatever "
+                "torque it carries); no clutch can hold that: let one side move freely (an "
+                "inertia instead of a velocity source)")
+        return None
 
     def _engaged(self, state):
         return state["engagement"] > 0
