@@ -375,3 +375,27 @@ def test_compiled_code_gives_the_same_result(jit):
     fixed = oscillator(k=9.0).simulate(stop_time=2.0, solver="fixed", fixed_step=1e-3,
                                        local_solver="trapezoidal")
     assert np.max(np.abs(fixed["J.phi"] - damped_angle(fixed.time, k=9.0))) < 1e-5
+
+
+def test_generated_code_writes_constants_where_they_are_used():
+    # numba could not type a long function comparing a mode with a constant work variable set
+    # two hundred lines before (three disk clutches' roots()); constants are now written into
+    # the expressions.  The source must still compute what CasADi computes, also where CasADi
+    # reuses a constant's work variable for a result (w1 = w1 + w2)
+    import casadi as ca
+    from drivetrain.codegen.pysource import function_source
+
+    x = ca.SX.sym("x", 3)
+    mode = ca.SX.sym("m")
+    value = ca.vertcat(ca.if_else(mode == 3.0, x[0] + 3.0, x[1] - 2.5), (x[2] + 3.0) * 3.0,
+                       -math.inf < x[0], 3.0)
+    function = ca.Function("f", [x, mode], [value])
+    source = function_source(function, "f", ["y", "m"])
+    assert not [line for line in source.splitlines()
+                if line.strip().startswith("w") and line.endswith(("= 3.0", "= (-2.5)"))]
+    namespace = {"math": math}
+    exec(source, namespace)
+    for y, m in (([1.0, 2.0, 4.0], 3.0), ([-1.0, 7.0, 0.5], 1.0)):
+        out = np.zeros(4)
+        namespace["f"](np.array(y), np.array([m]), out)
+        assert out == pytest.approx(np.array(function(y, m)).ravel(), rel=1e-15)

@@ -5,6 +5,8 @@ writes its results into ``out``.  The source runs as plain Python or is compiled
 uses only ``math`` and float arithmetic.
 """
 
+import math
+
 import casadi as ca
 
 _BINARY = {
@@ -49,13 +51,22 @@ def function_source(function, name, input_names, output_name="out"):
         raise ValueError("one output expected")
     lines = [f"def {name}({', '.join(input_names)}, {output_name}):"]
     body = []
+    # constants are written where they are used, not kept in work variables: a long-lived
+    # constant work variable (w1 = 3.0 compared with a mode two hundred lines later) is more
+    # than numba's type inference manages in long functions
+    constants = {}
+
+    def ref(slot):
+        return constants.get(slot, f"w{slot}")
+
     for k in range(function.n_instructions()):
         op = function.instruction_id(k)
         out = function.instruction_output(k)
         args = function.instruction_input(k)
         if op == ca.OP_CONST:
-            body.append(f"w{out[0]} = {float(function.instruction_constant(k))!r}")
-        elif op == ca.OP_INPUT:
+            constants[out[0]] = _literal(float(function.instruction_constant(k)))
+            continue
+        if op == ca.OP_INPUT:
             source = input_names[args[0]]
             if function.nnz_in(args[0]) == 1 and function.size1_in(args[0]) == 1:
                 body.append(f"w{out[0]} = {source}" if source in ("t", "cj")
@@ -63,13 +74,15 @@ def function_source(function, name, input_names, output_name="out"):
             else:
                 body.append(f"w{out[0]} = {source}[{args[1]}]")
         elif op == ca.OP_OUTPUT:
-            body.append(f"{output_name}[{out[1]}] = w{args[0]}")
+            body.append(f"{output_name}[{out[1]}] = {ref(args[0])}")
         elif op in _BINARY:
-            body.append(f"w{out[0]} = " + _BINARY[op].format(a=f"w{args[0]}", b=f"w{args[1]}"))
+            body.append(f"w{out[0]} = " + _BINARY[op].format(a=ref(args[0]), b=ref(args[1])))
         elif op in _UNARY:
-            body.append(f"w{out[0]} = " + _UNARY[op].format(a=f"w{args[0]}"))
+            body.append(f"w{out[0]} = " + _UNARY[op].format(a=ref(args[0])))
         else:
             raise ValueError(f"CasADi operation {op} has no Python translation")
+        if op != ca.OP_OUTPUT:  # the work variable holds a computed value from now on
+            constants.pop(out[0], None)
     if not body:
         body.append("pass")
     # an output entry that no instruction writes is a structural zero: clear it first
@@ -77,3 +90,12 @@ def function_source(function, name, input_names, output_name="out"):
     lines.append(f"        {output_name}[_k] = 0.0")
     lines.extend("    " + line for line in body)
     return "\n".join(lines) + "\n"
+
+
+def _literal(value):
+    """A float as Python source (infinities and NaN through math)."""
+    if math.isnan(value):
+        return "math.nan"
+    if math.isinf(value):
+        return "math.inf" if value > 0 else "(-math.inf)"
+    return repr(value) if value >= 0 else f"({value!r})"
