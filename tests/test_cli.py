@@ -366,7 +366,8 @@ def test_examples_list_marks_unavailable_ones():
     code, out, err = drivetrain("examples", "--list")
     assert code == 0 and err == []
     lines = out.splitlines()
-    assert [line.split()[0] for line in lines] == ["Oscillator", "First", "CoupledClutches"]
+    assert [line.split()[0] for line in lines] == examples.names()
+    assert examples.names()[:3] == ["Oscillator", "First", "CoupledClutches"]
     for line, name in zip(lines, examples.names()):
         assert examples.description(name) in line
         missing = examples.missing_blocks(name)

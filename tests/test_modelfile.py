@@ -446,12 +446,15 @@ def test_bundled_examples_are_the_reference_files():
     from drivetrain import examples
 
     shared = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "reference"
-    assert examples.names() == ["Oscillator", "First", "CoupledClutches"]
+    # the reference cases first, then the examples the block reference names (sdl_...)
+    assert examples.names()[:3] == ["Oscillator", "First", "CoupledClutches"]
+    assert all(name.startswith("sdl_") for name in examples.names()[3:])
     for name in examples.names():
         data = modelfile.read_document(examples.path(name))
         assert data["format_version"] == 2 and data["blocks"]
         assert examples.description(name)
-        if shared.is_dir():
+    if shared.is_dir():
+        for name in examples.names()[:3]:
             assert examples.path(name).read_text() == (shared / f"{name}.yaml").read_text()
     assert "DiskFrictionClutch" in examples.block_types("CoupledClutches")
     assert examples.resolve("oscillator") == "Oscillator"
