@@ -95,3 +95,35 @@ def test_subsystem_ports_are_checked():
     model.add("J", "Inertia")
     with pytest.raises(dt.ConnectionError, match="no port 'X'"):
         model.connect("J.I", "sd.X")
+
+
+@pytest.mark.parametrize("coupling", [spring_damper_definition(), SpringDamperBlock])
+def test_ports_of_subsystems_and_composites_are_logged_by_their_own_names(coupling):
+    # sd.R.t is what the network outside applies to the group at R: the spring's and the
+    # damper's share together, the reaction of J's torque at the same node
+    result = base_model(coupling).simulate(stop_time=1.0)
+    assert np.array_equal(result["sd.R.w"], result["J.w"])
+    assert np.allclose(result["sd.R.t"], -result["J.I.t"], atol=1e-12)
+    assert np.allclose(result["sd.R.t"], result["sd.k.R.t"] + result["sd.d.R.t"], atol=1e-12)
+    assert np.allclose(result["sd.C.t"], -result["sd.R.t"], atol=1e-9)
+    assert np.all(result["sd.C.w"] == 0.0)
+
+
+def test_signal_outputs_of_a_composite_are_logged_by_their_port_names():
+    from drivetrain.library.clutches import double_sided_synchronizer
+
+    ports = [p.name for p in double_sided_synchronizer.DoubleSidedSynchronizer.ports
+             if p.is_signal and p.direction == "out"]
+    model = dt.Model("sync")
+    model.add("sync", "DoubleSidedSynchronizer")
+    for port in ("R", "HA", "HB"):
+        model.add(f"J_{port}", "Inertia", inertia=0.1)
+        model.connect(f"J_{port}.I", f"sync.{port}")
+    model.add("force", "Constant", value=0.0, unit="N")
+    model.add("push", "IdealForceSource")
+    model.add("ground", "MechanicalTranslationalReference")
+    model.connect("force.out", "push.S")
+    model.connect("push.R", "sync.S")
+    model.connect("push.C", "ground.V")
+    result = model.simulate(stop_time=0.01)
+    assert ports and all(f"sync.{port}" in result.names for port in ports)

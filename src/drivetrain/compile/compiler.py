@@ -44,6 +44,7 @@ def structure_key(flat):
         parts.append(repr((path, flat.leaves[path].signature())))
     parts.append(repr(sorted((d.name, tuple(m)) for d, m in flat.nodes)))
     parts.append(repr(sorted((s, tuple(k)) for s, k in flat.nets)))
+    parts.append(repr(sorted((name, tuple(ends)) for name, ends in flat.exposed.items())))
     from ..codegen.module import jit_enabled, jit_without_limit
 
     parts.append(f"jit={jit_enabled()},{jit_without_limit()}")
@@ -125,6 +126,35 @@ def compile_network(flat, use_cache=True):
     return compiled
 
 
+def _log_exposed_ports(system, flat, handles):
+    """The ports of composite blocks and subsystems logged under their own names, as a leaf's
+    are: ``<block>.<PORT>.w`` (the node's velocity) and ``.t`` (the torque the network outside
+    applies there: the sum over the block's inner ports at that node), ``<block>.<PORT>`` for a
+    signal output."""
+    import casadi as ca
+
+    node_of = {end: members for _, members in flat.nodes for end in members}
+    for name, ends in flat.exposed.items():
+        declarations = [flat.leaves[path].port_declaration(port) for path, port in ends]
+        if not ends:
+            continue
+        if declarations[0].is_signal:
+            if declarations[0].direction == "out":
+                leaf = flat.leaves[ends[0][0]]
+                unit = declarations[0].unit or leaf.signal_unit(ends[0][1]) or "1"
+                system.add_output(name, handles[ends[0][0]][ends[0][1]].u, unit)
+            continue
+        domain = declarations[0].domain
+        first = handles[ends[0][0]][ends[0][1]]
+        inside = name.rsplit(".", 1)[0] + "."
+        through = ca.sum1(ca.vertcat(*[getattr(handles[path][port], domain.through)
+                                       for path, port in node_of[ends[0]]
+                                       if path.startswith(inside)]))
+        system.add_output(f"{name}.{domain.across}", getattr(first, domain.across),
+                          domain.across_unit)
+        system.add_output(f"{name}.{domain.through}", through, domain.through_unit)
+
+
 def _compile(flat):
     import casadi as ca
 
@@ -158,6 +188,7 @@ def _compile(flat):
             handles[end[0]][end[1]] = PortHandle(u=value)
     for path, component in flat.leaves.items():
         component.build(Builder(system, path, component, handles[path]))
+    _log_exposed_ports(system, flat, handles)
 
     # energy bookkeeping: two accumulator states integrate supplied and dissipated power
     supplied = system.new_variable("~energy.supplied", "J", log=False)

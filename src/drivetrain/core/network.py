@@ -142,6 +142,7 @@ class FlatNetwork:
         self.leaves = {}       # path -> Component
         self.nodes = []        # list of (domain, [(path, port)])
         self.nets = []         # list of (source (path, port) or None, [(path, port)])
+        self.exposed = {}      # "path.PORT" of a composite or subsystem -> its leaf endpoints
 
 
 def flatten(network):
@@ -206,12 +207,14 @@ def _collect(network, prefix, flat, groups, ancestry):
             if id(inner) in ancestry:
                 raise StructureError(f"subsystem {path!r} contains itself")
             _collect(inner, path + ".", flat, groups, ancestry + (id(inner),))
+            _expose(inner, path, flat)
         elif isinstance(block, Composite):
             block.finalize()
             inner = Network(f"{block_label(block)}")
             block.compose(inner)
             block._composed = inner
             _collect(inner, path + ".", flat, groups, ancestry)
+            _expose(inner, path, flat)
         else:
             block.finalize()
             flat.leaves[path] = block
@@ -221,6 +224,12 @@ def _collect(network, prefix, flat, groups, ancestry):
             groups.add(end)
         for end in ends[1:]:
             groups.union(ends[0], end)
+
+
+def _expose(inner, path, flat):
+    for port, texts in inner.exposed.items():
+        flat.exposed[f"{path}.{port}"] = [e for text in texts
+                                          for e in _endpoints(inner, path + ".", text)]
 
 
 def _port(flat, end):
