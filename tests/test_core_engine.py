@@ -399,3 +399,27 @@ def test_generated_code_writes_constants_where_they_are_used():
         out = np.zeros(4)
         namespace["f"](np.array(y), np.array([m]), out)
         assert out == pytest.approx(np.array(function(y, m)).ravel(), rel=1e-15)
+
+
+def test_code_numba_cannot_compile_runs_as_plain_python_with_a_warning():
+    # numba's type inference has limits; when it fails on generated code the run goes on in
+    # plain Python (slower) with a warning, instead of stopping with numba's internal error
+    import types
+
+    import numba
+
+    opaque = types.SimpleNamespace(value=1.0)  # a Python object numba has no type for
+
+    @numba.njit
+    def untypable(t, y, yp, p, m, out):
+        out[0] = opaque.value
+
+    model = oscillator(k=9.0)
+    compiled = model.compile()
+    real = compiled.module
+    compiled.module = types.SimpleNamespace(residual=untypable, jacobian=real.jacobian,
+                                            roots=real.roots)
+    with pytest.warns(RuntimeWarning, match="numba could not compile the generated code"):
+        result = model.simulate(stop_time=2.0, relative_tolerance=1e-8, absolute_tolerance=1e-10)
+    assert not hasattr(compiled.module.residual, "signatures")
+    assert np.max(np.abs(result["J.phi"] - damped_angle(result.time, k=9.0))) < 1e-6

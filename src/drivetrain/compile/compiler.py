@@ -94,6 +94,33 @@ class CompiledSystem:
             self.module = load_module(self.module_body, jit=self.jit_allowed)
         return self.module
 
+    def compile_machine_code(self, p, m):
+        """Have numba compile the hot functions now, as their first call would, and when it
+        cannot (its type inference has limits), warn and run the same functions as plain
+        Python instead of stopping with numba's error."""
+        residual = getattr(self.module, "residual", None)
+        if getattr(residual, "signatures", True):  # plain Python, or compiled already
+            return
+        import warnings
+
+        from numba.core.errors import NumbaError
+
+        from ..codegen.module import load_module
+
+        y = np.zeros(self.n)
+        try:
+            self.module.residual(0.0, y, y.copy(), p, m, np.zeros(self.n))
+            self.module.jacobian(0.0, y, y.copy(), p, m, 1.0, np.zeros(self.sizes["jac_nnz"]))
+            self.module.roots(0.0, y, y.copy(), p, m, np.zeros(self.sizes["roots"]))
+        except NumbaError as problem:
+            first_line = str(problem).strip().splitlines()[0]
+            warnings.warn(f"numba could not compile the generated code ({first_line}); "
+                          "running it as plain Python, which is slower", RuntimeWarning,
+                          stacklevel=2)
+            self.module = load_module(self.module_body, jit=False)
+        except Exception:  # compiled, but the trial state itself is not evaluable: fine
+            pass
+
     def __getstate__(self):
         state = dict(self.__dict__)
         state["module"] = None

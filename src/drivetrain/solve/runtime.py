@@ -39,11 +39,12 @@ class ModeState:
 class Runtime:
     def __init__(self, compiled, flat, start_time=0.0):
         self.compiled = compiled
-        self.module = compiled.module
         self.n = compiled.n
         self.components = flat.leaves
         self.p = bind_parameters(compiled, flat)
         self.m = np.array([float(initial) for _, _, initial, _, _ in compiled.modes])
+        compiled.compile_machine_code(self.p, self.m)
+        self.module = compiled.module
         self.mode_index = {(path, name): i for i, (path, name, *_) in enumerate(compiled.modes)}
         self.observable_index = {name: i for i, (name, _, _) in enumerate(compiled.observables)}
         self.t0 = float(start_time)
