@@ -6,10 +6,6 @@ string "inf" / "Inf" with or without a unit) as well as any finite value.
 
 ``side``: which side of a threshold a quantity is on, with the direction of its rate deciding
 inside a narrow band around it (where an event has been located to within round-off).
-
-``HubToRing``: presents the Dog Clutch's ports H and R as the friction-clutch state machine's
-B and F (so that its slip w_F - w_B is the page's w_R - w_H), and keeps the state machine's
-``power_dissipated`` aside so the Dog Clutch can log the total with its shift linkage.
 """
 
 import math
@@ -57,28 +53,6 @@ def side(value, rate, current):
     if rate < -SLOW:
         return 0
     return current
-
-
-class HubToRing:
-    """A view of a Builder that maps the friction clutch's ports B, F onto H, R."""
-
-    PORTS = {"B": "H", "F": "R"}
-
-    def __init__(self, builder):
-        self._builder = builder
-        self.clutch_power = 0.0
-
-    def port(self, name):
-        return self._builder.port(self.PORTS.get(name, name))
-
-    def output(self, name, expr, unit, **kwargs):
-        if name == "power_dissipated":  # logged by the Dog Clutch as the total
-            self.clutch_power = expr
-            return expr
-        return self._builder.output(name, expr, unit, **kwargs)
-
-    def __getattr__(self, name):
-        return getattr(self._builder, name)
 
 
 # ---- the synchronizers ---------------------------------------------------------------------

@@ -5,7 +5,7 @@ import math
 import casadi as ca
 
 from drivetrain.core import Choice, Param, Rotational, SignalOut, Translational, rules
-from drivetrain.library.clutches._dog_teeth import BAND, HubToRing, UnboundedParam, side
+from drivetrain.library.clutches._dog_teeth import BAND, UnboundedParam, side
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 from drivetrain.library.foundation.rotational.rotational_hard_stop import contact_region
 
@@ -198,14 +198,16 @@ class DogClutch(FrictionClutchBase):
         if self.dynamic():
             self._build_dynamic(b)
         else:
-            view = HubToRing(b)
-            FrictionClutchBase.build(self, view)   # calls friction(), which adds the linkage
-            b.output("power_dissipated", view.clutch_power + view.linkage_power, "W")
+            # the state machine's base and follower are H and R, so its slip w_F - w_B is the
+            # page's w_R - w_H; friction() adds the linkage and keeps its power aside
+            clutch_power = self.build_friction(b, b.port("H"), b.port("R"),
+                                               dissipation="clutch_power_dissipated")
+            b.output("power_dissipated", clutch_power + self._linkage_power, "W")
 
     def friction(self, b, w):
-        """The approximation's torques from the overlap (b is the HubToRing view)."""
+        """The approximation's torques from the overlap; adds the shift linkage."""
         p = b.p
-        z, b.linkage_power = self._linkage(b, w, 0.0)
+        z, self._linkage_power = self._linkage(b, w, 0.0)
         margin = z - p.ring_hub_clearance_when_disengaged - p.tooth_overlap_to_engage
         fraction = ca.fmin(ca.fmax(margin / (p.tooth_height - p.tooth_overlap_to_engage), 0.0),
                            1.0)
