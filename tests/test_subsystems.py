@@ -127,3 +127,25 @@ def test_signal_outputs_of_a_composite_are_logged_by_their_port_names():
     model.connect("push.C", "ground.V")
     result = model.simulate(stop_time=0.01)
     assert ports and all(f"sync.{port}" in result.names for port in ports)
+
+
+class TwoInertiasOnOnePort(Composite):
+    """A test composite whose port I maps to two inner inertias."""
+
+    library = "test"
+    ports = (Rotational("I"),)
+
+    def compose(self, c):
+        c.add("a", "Inertia", inertia=1.0, initial_velocity=3.0)
+        c.add("b", "Inertia", inertia=2.0)
+        c.expose("I", "a.I", "b.I")
+
+
+def test_inner_ports_of_one_exposed_port_are_one_node_even_when_it_is_unconnected():
+    # nothing outside connects to I: the two inertias still turn together (b, whose velocity
+    # is a guess, follows the 3 rad/s set on a)
+    model = dt.Model("alone")
+    model.add("pair", TwoInertiasOnOnePort)
+    result = model.simulate(stop_time=0.1)
+    assert np.allclose(result["pair.a.w"], 3.0) and np.allclose(result["pair.b.w"], 3.0)
+    assert np.allclose(result["pair.I.t"], 0.0, atol=1e-12)

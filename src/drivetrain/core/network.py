@@ -207,14 +207,14 @@ def _collect(network, prefix, flat, groups, ancestry):
             if id(inner) in ancestry:
                 raise StructureError(f"subsystem {path!r} contains itself")
             _collect(inner, path + ".", flat, groups, ancestry + (id(inner),))
-            _expose(inner, path, flat)
+            _expose(inner, path, flat, groups)
         elif isinstance(block, Composite):
             block.finalize()
             inner = Network(f"{block_label(block)}")
             block.compose(inner)
             block._composed = inner
             _collect(inner, path + ".", flat, groups, ancestry)
-            _expose(inner, path, flat)
+            _expose(inner, path, flat, groups)
         else:
             block.finalize()
             flat.leaves[path] = block
@@ -226,10 +226,16 @@ def _collect(network, prefix, flat, groups, ancestry):
             groups.union(ends[0], end)
 
 
-def _expose(inner, path, flat):
+def _expose(inner, path, flat, groups):
+    """Record the leaf endpoints behind each exposed port; the inner ports one exposed port
+    maps to are one node, whether or not anything outside is connected to it."""
     for port, texts in inner.exposed.items():
-        flat.exposed[f"{path}.{port}"] = [e for text in texts
-                                          for e in _endpoints(inner, path + ".", text)]
+        ends = [e for text in texts for e in _endpoints(inner, path + ".", text)]
+        flat.exposed[f"{path}.{port}"] = ends
+        for end in ends:
+            groups.add(end)
+        for end in ends[1:]:
+            groups.union(ends[0], end)
 
 
 def _port(flat, end):
