@@ -423,3 +423,11 @@ def test_a_page_that_cannot_be_rendered_is_an_error_naming_the_block(subset, tmp
     assert err[0] == ("generate_block_docs: error: block type 'Lookup1D' (foundation/signals): "
                       "its page cannot be written from its metadata (KeyError: 'ports')")
     assert len(err) == 2 and not out.exists()
+
+
+def test_the_committed_block_pages_are_up_to_date():
+    # the pages and `drivetrain describe` must never disagree: after changing a block, run
+    # `python tools/generate_block_docs.py`
+    done = subprocess.run([sys.executable, str(TOOL), "--check"], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
