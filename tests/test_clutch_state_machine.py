@@ -318,3 +318,36 @@ def test_a_lock_between_two_prescribed_motions_is_a_clear_error():
         partial = info.value.partial_result
         assert 0.997 <= partial.time[-1] <= 1.0
         assert np.all(partial["c.M"][partial.time > 0] == -1)
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
+def test_two_one_way_clutches_on_a_speed_driven_screw_ratchet_the_load_up(settings):
+    # a crank speed 20 sin(4 pi t) rad/s drives a screw (lead 5 mm, 10 kg load) through one
+    # one-way clutch, another holds the screw against the housing: at every reversal both locks
+    # fix the same motion; the one whose slip is driven in its free direction lets go, the other
+    # holds.  The load rises lead * (40 / (4 pi)) / (2 pi) = 2.533 mm a cycle, never going down
+    model = dt.Model("ratchet")
+    model.add("ground", "MechanicalRotationalReference")
+    model.add("floor", "MechanicalTranslationalReference")
+    model.add("stroke", "Sine", amplitude=20.0, frequency=2.0, unit="rad/s")
+    model.add("crank", "IdealAngularVelocitySource")
+    for name in ("drive", "hold"):
+        model.add(name, "UnidirectionalClutch")
+    model.add("screw", "Inertia", inertia=1e-4)
+    model.add("leadscrew", "Leadscrew", screw_lead="5 mm", friction_model="no_friction_losses")
+    model.add("load", "Mass", mass=10.0)
+    model.add("weight", "Constant", value=-98.1, unit="N")
+    model.add("gravity", "IdealForceSource")
+    model.connect("stroke.out", "crank.S")
+    model.connect("crank.C", "ground.W", "hold.H")
+    model.connect("crank.R", "drive.H")
+    model.connect("drive.R", "hold.R", "screw.I", "leadscrew.S")
+    model.connect("leadscrew.N", "load.M", "gravity.R")
+    model.connect("gravity.C", "floor.V")
+    model.connect("weight.out", "gravity.S")
+    result = model.simulate(stop_time=1.5, **settings)
+    per_cycle = 5e-3 * (40.0 / (4 * np.pi)) / (2 * np.pi)
+    assert result["load.x"][-1] == pytest.approx(3 * per_cycle, rel=2e-3)
+    assert np.min(result["load.v"]) > -1e-6  # the hold clutch never lets the load down
+    holding = (result.time > 0.26) & (result.time < 0.49)  # the return stroke
+    assert np.all(result["hold.mode"][holding] == 0) and np.all(result["drive.mode"][holding] == 1)

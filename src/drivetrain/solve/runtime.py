@@ -290,6 +290,9 @@ class Runtime:
                       if comp.holds_lock(lambda name, p=path: self.m[self.mode_index[(p, name)]])]
         if not candidates:
             return
+        # a lock that was relieved and now claims the torque itself goes first
+        claimed = [item for item in candidates if self._carried(item, self.m)
+                   and self._in_modes(item, before, item[1].share_modes)]
         for path, comp in candidates:
             self._set_modes(path, comp.share_modes)
         from .initialize import constraint_matrix
@@ -299,7 +302,8 @@ class Runtime:
         sw_j = self.switched_jacobian(t, y, yp)
         c = self.compiled
         carried_before = [item for item in candidates if self._carried(item, before)]
-        ordered = carried_before + [item for item in candidates if item not in carried_before]
+        ordered = claimed + [item for item in carried_before if item not in claimed]
+        ordered += [item for item in candidates if item not in ordered]
         for path, comp in ordered:
             row = np.zeros((1, accepted[0].shape[1]))
             select = c.sw_rows == self.switched_index[path]
@@ -311,8 +315,11 @@ class Runtime:
                 self._set_modes(path, comp.carry_modes)
 
     def _carried(self, item, modes):
-        path, comp = item
-        return all(modes[self.mode_index[(path, n)]] == v for n, v in comp.carry_modes.items())
+        return self._in_modes(item, modes, item[1].carry_modes)
+
+    def _in_modes(self, item, modes, values):
+        path = item[0]
+        return all(modes[self.mode_index[(path, n)]] == v for n, v in values.items())
 
     def _set_modes(self, path, values):
         for name, value in values.items():

@@ -128,16 +128,20 @@ class FrictionClutchBase(Component):
         # follows the sign of its slip, once the slip is past the band on the other side (so
         # that a slip that is zero but for round-off does not make M flicker)
         reversal = ca.if_else(engagement > 0, w, w + direction * tolerance)
-        # just after a break-away the slip sits at zero, where its sign is round-off: a slip
-        # that turns back inside the band is caught on the band's edge instead
-        reversal = ca.if_else(breakaway == 1, 1.0, reversal)
+        band = ca.fabs(w) - tolerance
+        # just after a break-away the slip sits at zero, where its sign is round-off: the
+        # events are its leaving the band ahead (the break-away done) and, if it turns back,
+        # behind; each crossed once by a slip that passes the band however fast
+        breaking_away = breakaway == 1
+        reversal = ca.if_else(breaking_away, w * direction + tolerance, reversal)
+        band = ca.if_else(breaking_away, w * direction - tolerance, band)
         shared = state == SHARED  # no event of its own: the runtime re-tests it at every event
         # a locked one-way part holds any torque above its lower limit: no upper limit
         upper = 1.0 if self.is_one_way() else t - tau_plus
         b.zero_crossing(ca.if_else(shared, 1.0, ca.if_else(locked, upper, reversal)),
                         "slip reversal / upper static limit")
         b.zero_crossing(ca.if_else(shared, 1.0,
-                                   ca.if_else(locked, t - tau_minus, ca.fabs(w) - tolerance)),
+                                   ca.if_else(locked, t - tau_minus, band)),
                         "velocity band / lower static limit")
         b.zero_crossing(engagement, "engagement")
         b.energy(dissipated=dissipated)
@@ -163,9 +167,15 @@ class FrictionClutchBase(Component):
         return self._when_slipping(state, mode)
 
     def _when_locked_by_others(self, state):
-        # the others impose the lock only if they keep the slip from accelerating; a slip that
-        # they drive (both sides' motions prescribed, e.g. by velocity sources) no clutch can hold
-        if abs(state["a"]) > ROUND_OFF_ACCELERATION:
+        # the others impose the lock only if they keep the slip from accelerating.  A one-way
+        # part lets a slip that they drive forward go (its free direction); one they drive
+        # backward it holds itself: it claims the torque, and the runtime relieves the others
+        # first (one of them may then let go in its own free direction).  A bidirectional lock
+        # whose slip they drive (both sides' motions prescribed) no clutch can hold
+        a = state["a"]
+        if self.is_one_way() and abs(a) > ROUND_OFF_ACCELERATION:
+            return {"state": FORWARD, "breakaway": 1} if a > 0 else {"state": LOCKED}
+        if abs(a) > ROUND_OFF_ACCELERATION:
             raise InitializationError(
                 f"{self.where()}: locks at t = {state.t:g} s between motions that other blocks "
                 f"prescribe (its slip accelerates at {state['a']:g} "
@@ -206,7 +216,10 @@ class FrictionClutchBase(Component):
             abs(w) <= tolerance * (1 + BAND_EDGE) and w * a < 0)
         engaged = self._engaged(state)
         if state.mode("breakaway"):
-            if abs(w) >= tolerance * (1 - BAND_EDGE):
+            # the flag ends where the slip leaves the band; a slip outside it that still moves
+            # towards zero (a one-way part let go while the others drove its slip back up
+            # through zero) keeps it
+            if abs(w) >= tolerance * (1 - BAND_EDGE) and w * a >= 0:
                 return {"breakaway": 0}
             # an acceleration that is zero but for round-off (the slip held by another lock)
             # does not count as pointing back
