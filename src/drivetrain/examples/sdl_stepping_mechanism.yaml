@@ -6,8 +6,9 @@
 # carriage (98.1 N). Look at: the screw turning forward in every forward stroke and standing
 # still in every return stroke (drive.mode and hold.mode alternate), and the load rising in
 # steps of lead * (2 * 20 / (2 pi 2)) / (2 pi) = 2.53 mm per cycle, never going down.
-# (The arm gives the lever a degree of freedom of its own: with the speed source directly on
-# the drive clutch both one-way locks would fix the same motion at the reversals.)
+# (The arm is compliant, as a real linkage is. With the speed source directly on the drive
+# clutch both one-way locks fix the same motion at the reversals; drivetrain then lets go the
+# one whose slip is driven in its free direction, so that variant ratchets the same way.)
 format_version: 2
 name: sdl_stepping_mechanism
 blocks:
