@@ -29,7 +29,10 @@ Transitions, decided on one consistent state at each event (``transition``):
   locked with no test;
 - a lock that other locks or gear paths already impose (state 3, "locked by others") carries no
   torque and adds no constraint; the lock that held first carries the torque, and when it lets
-  go the other takes over (Runtime.share_redundant_locks tests this at every event).
+  go the other takes over (Runtime.share_redundant_locks tests this at every event).  The
+  others must hold its slip still: a one-way part whose slip they drive forward lets go, one
+  they drive backward claims the torque (the others are relieved first); a bidirectional lock
+  whose slip they drive (both sides prescribed) is an error.
 
 Unidirectional clutches add a one-way clutch in parallel: the slip may not become negative; the
 one-way part locks at zero slip whatever tau_K is and holds any torque that would drive the slip
@@ -173,16 +176,15 @@ class FrictionClutchBase(Component):
         # first (one of them may then let go in its own free direction).  A bidirectional lock
         # whose slip they drive (both sides' motions prescribed) no clutch can hold
         a = state["a"]
-        if self.is_one_way() and abs(a) > ROUND_OFF_ACCELERATION:
+        if abs(a) <= ROUND_OFF_ACCELERATION:
+            return None
+        if self.is_one_way():
             return {"state": FORWARD, "breakaway": 1} if a > 0 else {"state": LOCKED}
-        if abs(a) > ROUND_OFF_ACCELERATION:
-            raise InitializationError(
-                f"{self.where()}: locks at t = {state.t:g} s between motions that other blocks "
-                f"prescribe (its slip accelerates at {state['a']:g} "
-                f"({self.ports[0].domain.across_unit})/s whatever "
-                "torque it carries); no clutch can hold that: let one side move freely (an "
-                "inertia instead of a velocity source)")
-        return None
+        raise InitializationError(
+            f"{self.where()}: locks at t = {state.t:g} s between motions that other blocks "
+            f"prescribe (its slip accelerates at {a:g} ({self.ports[0].domain.across_unit})/s "
+            "whatever torque it carries); no clutch can hold that: let one side move freely "
+            "(an inertia instead of a velocity source)")
 
     def _engaged(self, state):
         return state["engagement"] > 0
