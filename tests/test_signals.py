@@ -723,8 +723,8 @@ def test_signals_get_their_values_before_the_initial_solve(expression, value):
     model = torque_network("Expression", expression=expression, unit="N*m")
     model.add("four", "Constant", value=4.0)
     model.connect("four.out", "cmd.in1")
-    for settings in ({"solver": "variable"}, {"solver": "fixed", "fixed_step": 1e-3}):
-        result = model.simulate(stop_time=1.0, **settings)
+    for solver in ({"solver": "variable"}, FIXED):
+        result = model.simulate(stop_time=1.0, **solver)
         assert result["cmd.out"] == pytest.approx(np.full(len(result.time), value), rel=1e-12)
         assert result["rotor.w"][-1] == pytest.approx(value / 2.0, rel=1e-9)
 
@@ -740,6 +740,6 @@ def test_a_ramp_starting_at_the_start_time_has_its_slope_from_the_first_instant(
     model.connect("cmd.out", "src.S")
     model.connect("src.R", "J.I")
     model.connect("src.C", "g.W")
-    for settings in ({"solver": "variable"}, {"solver": "fixed", "fixed_step": 1e-3}):
-        result = model.simulate(stop_time=0.5, **settings)
+    for solver in ({"solver": "variable"}, FIXED):
+        result = model.simulate(stop_time=0.5, **solver)
         assert result["J.I.t"] == pytest.approx(np.full(len(result.time), 20.0), rel=1e-9)
