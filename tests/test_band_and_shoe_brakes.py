@@ -270,3 +270,21 @@ def test_the_largest_allowed_angles_are_accepted():
     drum("DoubleShoeBrake", 1.0, pin_location_angle=10, shoe_beginning_angle=160,
          shoe_span_angle=10).check()
     drum("DoubleShoeBrake", 1.0, shoe_beginning_angle=0, shoe_span_angle=165).check()
+
+
+def test_fixed_step_warns_when_its_newton_iteration_does_not_converge():
+    # a drum braked to rest with the default 0.01 rad/s threshold: at 0.5 ms the fixed-step
+    # solver's three Newton iterations cannot follow the steep tanh near standstill and the
+    # drum hangs at a few hundredths of a rad/s; the run says so and counts the steps
+    model = dt.Model("hang")
+    model.add("J", "Inertia", inertia=0.1, initial_velocity=10.0)
+    model.add("brake", "BandBrake")
+    model.add("F", "Constant", value=200.0, unit="N")
+    model.connect("J.I", "brake.S")
+    model.connect("F.out", "brake.F")
+    with pytest.warns(RuntimeWarning, match=r"had not converged at the end of \d+ of 2000 steps"):
+        result = model.simulate(stop_time=1.0, solver="fixed", fixed_step=5e-4)
+    assert result.stats["unconverged_steps"] > 0.1 * result.stats["steps"]
+    assert result["J.w"][-1] > 0.01  # the hang the warning is about
+    settled = model.simulate(stop_time=1.0)  # the variable step brings the drum to rest
+    assert abs(settled["J.w"][-1]) < 0.01

@@ -7,6 +7,8 @@ module and compiled with it; it returns to Python only when a zero-crossing func
 sign (a mode change is then decided at that step boundary) or at the end.
 """
 
+import warnings
+
 import numpy as np
 
 from ..errors import SimulationError
@@ -15,11 +17,12 @@ FIXED_STEP_SOURCE = '''
 @_jit
 def fixed_step_loop(t0, h, n_steps, y, yp, p, m, differential, trapezoidal, iterations,
                     record_every, step0, times, ys, yps, n_recorded, jac_rows, jac_cols,
-                    roots_before):
+                    roots_before, checked, unconverged):
     """Advance up to n_steps; returns (steps taken, rows recorded, status).
 
     status 0: all steps done; 1: a root function changed sign at the last step;
-    2: the Newton iteration produced a non-finite value."""
+    2: the Newton iteration produced a non-finite value.  unconverged[0] counts the steps
+    whose last Newton correction of a ``checked`` unknown was still above 1e-3 relative."""
     n = y.shape[0]
     r = np.zeros(n)
     jv = np.zeros(jac_rows.shape[0])
@@ -50,6 +53,12 @@ def fixed_step_loop(t0, h, n_steps, y, yp, p, m, differential, trapezoidal, iter
             dy = np.linalg.solve(jm, -r)
             for i in range(n):
                 y[i] += dy[i]
+        worst = 0.0
+        for i in range(n):
+            if checked[i]:
+                worst = max(worst, abs(dy[i]) / (1.0 + abs(y[i])))
+        if worst > 1e-3:
+            unconverged[0] += 1
         for i in range(n):
             if differential[i]:
                 if trapezoidal:
@@ -88,6 +97,10 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
     trapezoidal = method == "trapezoidal"
     differential = runtime.compiled.differential.astype(np.bool_)
     y, yp, t = runtime.y.copy(), runtime.yp.copy(), runtime.t0
+    # the energy accumulators are bookkeeping: their convergence is not the model's
+    checked = np.ones(runtime.n, dtype=np.bool_)
+    checked[list(runtime.compiled.accumulators)] = False
+    unconverged = np.zeros(1, dtype=np.int64)
     done = 0
     g = runtime.roots(t, y, yp)
     while done < n_total:
@@ -95,7 +108,7 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
             steps, n_rec, status = module.fixed_step_loop(
                 runtime.t0, step, n_total - done, y, yp, runtime.p, runtime.m, differential,
                 trapezoidal, int(iterations), record_every, done, times, ys, yps, 0,
-                runtime.compiled.jac_rows, runtime.compiled.jac_cols, g)
+                runtime.compiled.jac_rows, runtime.compiled.jac_cols, g, checked, unconverged)
         except Exception as problem:  # singular Jacobian inside the compiled loop
             recorder.add_block(times[:0], ys[:0], yps[:0])
             raise runtime.failure(f"fixed-step solver failed near t = {t:.6g} s: {problem}",
@@ -115,4 +128,13 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
             if len(runtime.events) > events:
                 recorder.add(t, y, yp)  # the event's row holds the values after it
         g = runtime.roots(t, y, yp)
+    recorder.stats["unconverged_steps"] = int(unconverged[0])
+    # a few steps just after events start far from their solution; many such steps mean that
+    # the step is too long for the model's steepest characteristic
+    if unconverged[0] > 0.01 * n_total:
+        warnings.warn(f"fixed-step solver: the Newton iteration had not converged at the end of "
+                      f"{int(unconverged[0])} of {n_total} steps (its last correction above "
+                      f"1e-3 relative); the results may be inaccurate: use a smaller fixed_step "
+                      f"or more nonlinear_iterations ({int(iterations)} now)", RuntimeWarning,
+                      stacklevel=2)
     return recorder
