@@ -47,6 +47,9 @@ from drivetrain.errors import InitializationError
 LOCKED, FORWARD, REVERSE, INITIAL, SHARED = 0, 1, -1, 2, 3
 BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events are located
 ROUND_OFF_ACCELERATION = 1e-9  # rad/s^2 (m/s^2): slip accelerations below this are round-off
+# the relative round-off of a slip acceleration that other locks hold at zero: the consistent
+# state after an event meets their constraints only to the solver's tolerance
+SHARED_ROUND_OFF = 1e-6
 # The torque (force) a locked one-way part may carry past its limit before it lets go.  Not
 # exactly zero: a one-way lock that starts carrying no torque (at rest at t = 0) must see its
 # release as a sign change of its event function, and the integrator's error in the held
@@ -117,6 +120,9 @@ class FrictionClutchBase(Component):
                      reaction=False)
         tolerance = self.tolerance_symbol(b)
         b.output("a", b.der(w_F) - b.der(w_B), f"({speed_unit})/s", log=False)
+        # the size of the two sides' accelerations: how much round-off there is in a
+        b.output("a_scale", ca.fabs(b.der(w_F)) + ca.fabs(b.der(w_B)), f"({speed_unit})/s",
+                 log=False)
         b.output("tau_k", tau_k, force_unit, log=False)
         b.output("tau_plus", tau_plus, force_unit, log=False)
         b.output("tau_minus", tau_minus, force_unit, log=False)
@@ -176,7 +182,7 @@ class FrictionClutchBase(Component):
         # first (one of them may then let go in its own free direction).  A bidirectional lock
         # whose slip they drive (both sides' motions prescribed) no clutch can hold
         a = state["a"]
-        if abs(a) <= ROUND_OFF_ACCELERATION:
+        if abs(a) <= ROUND_OFF_ACCELERATION + SHARED_ROUND_OFF * state["a_scale"]:
             return None
         if self.is_one_way():
             return {"state": FORWARD, "breakaway": 1} if a > 0 else {"state": LOCKED}
