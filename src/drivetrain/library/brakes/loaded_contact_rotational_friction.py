@@ -1,19 +1,14 @@
 """Loaded-Contact Rotational Friction: locking friction between two rotating bodies pressed
 together by a normal force."""
 
-import casadi as ca
-
 from drivetrain.core import Choice, Param, SignalIn, rules
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 from drivetrain.library.clutches._kinetic_coefficient import (
-    LOADED_CONTACT_NAMES, kinetic_coefficient, kinetic_coefficient_parameters,
-    kinetic_coefficient_tables, validate_kinetic_coefficient)
+    LOADED_CONTACT_NAMES, kinetic_coefficient_parameters, kinetic_coefficient_tables,
+    loaded_friction, validate_kinetic_coefficient)
 
 EFFECTIVE = {"force_action_region": "define_effective_radius"}
 ANNULAR = {"force_action_region": "define_annular_region"}
-# the normal force counts only when it exceeds max(threshold force, this), so that the
-# engagement event function is never identically zero (threshold 0 and N = 0)
-ENGAGED_FORCE = 1e-12  # N
 
 
 class LoadedContactRotationalFriction(FrictionClutchBase):
@@ -41,6 +36,7 @@ class LoadedContactRotationalFriction(FrictionClutchBase):
     """
 
     library = "brakes"
+    tolerance_parameter = "velocity_tolerance"
     ports = FrictionClutchBase.ports + (SignalIn("N", "N", "normal force"),)
     kinetic_coefficient_names = LOADED_CONTACT_NAMES
     parameters = (
@@ -61,12 +57,6 @@ class LoadedContactRotationalFriction(FrictionClutchBase):
               "Viscous drag torque coefficient", rule=rules.nonnegative()),
         Choice("initial_state", ("locked", "unlocked"), "Initial state"),
     )
-
-    def tolerance(self):
-        return self.values["velocity_tolerance"]
-
-    def tolerance_symbol(self, b):
-        return b.p.velocity_tolerance
 
     def validate(self):
         if self.values["force_action_region"] == "define_annular_region":
@@ -90,9 +80,5 @@ class LoadedContactRotationalFriction(FrictionClutchBase):
             r_o = p.friction_disk_outside_diameter / 2
             r_i = p.friction_disk_inside_diameter / 2
             radius = 2.0 / 3.0 * (r_o ** 3 - r_i ** 3) / (r_o ** 2 - r_i ** 2)
-        signal = b.port("N").u
-        margin = signal - ca.fmax(p.threshold_force, ENGAGED_FORCE)
-        normal = ca.if_else(margin > 0, signal, 0.0)
-        tau_k = kinetic_coefficient(self, b, w) * normal * radius
-        tau_s = p.static_friction_coefficient * normal * radius
+        tau_k, tau_s, margin = loaded_friction(self, b, w, radius)
         return tau_k, tau_s, -tau_s, p.viscous_drag_torque_coefficient * w, margin

@@ -1,17 +1,12 @@
 """Loaded-Contact Translational Friction: locking friction between two sliding bodies pressed
 together by a normal force."""
 
-import casadi as ca
-
 from drivetrain.core import Choice, Param, SignalIn, Translational, rules
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 from drivetrain.library.clutches._kinetic_coefficient import (
-    LOADED_CONTACT_NAMES, kinetic_coefficient, kinetic_coefficient_parameters,
-    kinetic_coefficient_tables, validate_kinetic_coefficient)
+    LOADED_CONTACT_NAMES, kinetic_coefficient_parameters, kinetic_coefficient_tables,
+    loaded_friction, validate_kinetic_coefficient)
 
-# the normal force counts only when it exceeds max(threshold force, this), so that the
-# engagement event function is never identically zero (threshold 0 and N = 0)
-ENGAGED_FORCE = 1e-12  # N
 # The reference prints 9 velocities and 10 coefficients; the table keeps the 9 velocities and
 # the printed coefficients without their last (repeated) 0.19.
 SPEEDS = (0, 0.1, 0.2, 0.3, 0.4, 0.5, 1, 2, 5)
@@ -40,6 +35,7 @@ class LoadedContactTranslationalFriction(FrictionClutchBase):
     """
 
     library = "brakes"
+    tolerance_parameter = "velocity_tolerance"
     ports = (Translational("B", "base"), Translational("F", "follower"),
              SignalIn("N", "N", "normal force"))
     across, through = "v", "f"
@@ -55,12 +51,6 @@ class LoadedContactTranslationalFriction(FrictionClutchBase):
         Choice("initial_state", ("locked", "unlocked"), "Initial state"),
     )
 
-    def tolerance(self):
-        return self.values["velocity_tolerance"]
-
-    def tolerance_symbol(self, b):
-        return b.p.velocity_tolerance
-
     def validate(self):
         validate_kinetic_coefficient(self, self.values["static_friction_coefficient"],
                                      "static_friction_coefficient")
@@ -69,10 +59,5 @@ class LoadedContactTranslationalFriction(FrictionClutchBase):
         return kinetic_coefficient_tables(self)
 
     def friction(self, b, v):
-        p = b.p
-        signal = b.port("N").u
-        margin = signal - ca.fmax(p.threshold_force, ENGAGED_FORCE)
-        normal = ca.if_else(margin > 0, signal, 0.0)
-        force_k = kinetic_coefficient(self, b, v) * normal
-        force_s = p.static_friction_coefficient * normal
-        return force_k, force_s, -force_s, p.viscous_drag_force_coefficient * v, margin
+        force_k, force_s, margin = loaded_friction(self, b, v)
+        return force_k, force_s, -force_s, b.p.viscous_drag_force_coefficient * v, margin

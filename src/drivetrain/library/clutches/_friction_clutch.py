@@ -76,11 +76,13 @@ class FrictionClutchBase(Component):
     def starts_locked(self):
         return self.values.get("initial_state") == "locked"
 
+    tolerance_parameter = "clutch_velocity_tolerance"  # the velocity tolerance's parameter
+
     def tolerance(self):
-        return self.values["clutch_velocity_tolerance"]
+        return self.values[self.tolerance_parameter]
 
     def tolerance_symbol(self, b):
-        return b.p.clutch_velocity_tolerance
+        return b.parameter(self.tolerance_parameter)
 
     def friction(self, b, w):
         """Return (tau_K, tau_S_plus, tau_S_minus, drag, engagement) expressions."""

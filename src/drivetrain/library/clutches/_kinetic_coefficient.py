@@ -109,3 +109,23 @@ def kinetic_coefficient(component, b, slip):
     if not _uses_table(component):
         return b.parameter(names.fixed)
     return table_value(ca.fabs(slip), b.derived, b.option(names.interpolation), prefix="k_")
+
+
+# the normal force counts only when it exceeds max(threshold force, this), so that the
+# engagement event function is never identically zero (threshold 0 and N = 0)
+ENGAGED_FORCE = 1e-12  # N
+
+
+def engaged_normal_force(signal, threshold):
+    """(normal force, engagement margin) of a contact loaded by the force ``signal``: it acts
+    once it exceeds the threshold (margin > 0), and is zero below."""
+    margin = signal - ca.fmax(threshold, ENGAGED_FORCE)
+    return ca.if_else(margin > 0, signal, 0.0), margin
+
+
+def loaded_friction(component, b, slip, lever=1.0):
+    """(kinetic, static, margin) of a contact loaded by its N port above its threshold force:
+    k_K(slip) N r and k_S N r, r the lever (1 for a translational contact)."""
+    normal, margin = engaged_normal_force(b.port("N").u, b.p.threshold_force)
+    kinetic = kinetic_coefficient(component, b, slip) * normal * lever
+    return kinetic, b.p.static_friction_coefficient * normal * lever, margin

@@ -7,12 +7,9 @@ import casadi as ca
 from drivetrain.core import Choice, Param, SignalIn, rules
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 from drivetrain.library.clutches._kinetic_coefficient import (
-    KINETIC_COEFFICIENT_PARAMETERS, kinetic_coefficient, kinetic_coefficient_tables,
+    KINETIC_COEFFICIENT_PARAMETERS, kinetic_coefficient_tables, loaded_friction,
     validate_kinetic_coefficient)
 
-# the normal force counts only when it exceeds max(threshold force, this), so that the
-# engagement event function is never identically zero (threshold 0 and N = 0)
-ENGAGED_FORCE = 1e-12  # N
 RIGHT_ANGLE = math.pi / 2 * (1 + 1e-12)  # rad, with room for the round-off of 90 deg
 
 
@@ -46,6 +43,7 @@ class ConeClutch(FrictionClutchBase):
     """
 
     library = "clutches"
+    tolerance_parameter = "velocity_tolerance"
     ports = FrictionClutchBase.ports + (SignalIn("N", "N", "normal force (>= 0)"),)
     parameters = (
         Param("contact_surface_maximum_diameter", 150.0, "mm", "Contact surface maximum diameter",
@@ -62,12 +60,6 @@ class ConeClutch(FrictionClutchBase):
         Param("threshold_force", 1.0, "N", "Threshold force", rule=rules.nonnegative()),
         Choice("initial_state", ("unlocked", "locked"), "Initial state"),
     )
-
-    def tolerance(self):
-        return self.values["velocity_tolerance"]
-
-    def tolerance_symbol(self, b):
-        return b.p.velocity_tolerance
 
     def validate(self):
         maximum = self.values["contact_surface_maximum_diameter"]
@@ -86,9 +78,5 @@ class ConeClutch(FrictionClutchBase):
         p = b.p
         d_o, d_i = p.contact_surface_maximum_diameter, p.contact_surface_minimum_diameter
         radius = (d_o ** 3 - d_i ** 3) / (3.0 * ca.sin(p.cone_half_angle) * (d_o ** 2 - d_i ** 2))
-        signal = b.port("N").u
-        margin = signal - ca.fmax(p.threshold_force, ENGAGED_FORCE)
-        normal = ca.if_else(margin > 0, signal, 0.0)
-        tau_k = kinetic_coefficient(self, b, w) * normal * radius
-        tau_s = p.static_friction_coefficient * normal * radius
+        tau_k, tau_s, margin = loaded_friction(self, b, w, radius)
         return tau_k, tau_s, -tau_s, 0.0, margin

@@ -53,6 +53,7 @@ class TorsionalSpringDamper(FrictionClutchBase):
     """
 
     library = "couplings"
+    tolerance_parameter = "velocity_tolerance"
     ports = (Rotational("R", "rod"), Rotational("C", "case"))
     across, through = "w", "friction_torque"
     parameters = (
@@ -77,12 +78,6 @@ class TorsionalSpringDamper(FrictionClutchBase):
 
     def _stops(self):
         return self.values["hard_stop_model"] == "compliant_hard_stops"
-
-    def tolerance(self):
-        return self.values["velocity_tolerance"]
-
-    def tolerance_symbol(self, b):
-        return b.p.velocity_tolerance
 
     def validate(self):
         if self._stops():

@@ -18,6 +18,7 @@ import casadi as ca
 
 from drivetrain.core import Choice, Param, SignalIn, SignalOut, Translational, rules
 from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
+from drivetrain.library.clutches._kinetic_coefficient import engaged_normal_force
 from drivetrain.library.foundation.signals._tables import table_parameters, table_value
 
 # ---- rolling resistance ------------------------------------------------------------------
@@ -65,9 +66,6 @@ ROLLING_RESISTANCE_NAMES = ("resistance_model", "constant_coefficient", "tire_pr
 FIXED = {"friction_model": "fixed_kinetic_friction_coefficient"}
 TABLE = {"friction_model": "table_lookup_kinetic_friction_coefficient"}
 SLIPPING, IN_TRACTION = "tire_is_initially_slipping", "tire_is_initially_in_traction"
-# the normal force counts only above max(threshold, this): the engagement event function is
-# then never identically zero
-ENGAGED_FORCE = 1e-12  # N
 
 FRICTION_PARAMETERS = (
     Param("static_friction_coefficient", 0.9, "1", "Static friction coefficient",
@@ -138,6 +136,7 @@ class _TireContact(FrictionClutchBase):
 
     type_label = "TireFrictionParameterized contact"
     library = "tires"
+    tolerance_parameter = "traction_velocity_tolerance"
     ports = (Translational("B", "hub side"), Translational("F", "tread"),
              SignalIn("N", "N", "normal force"), SignalOut("S", "1", "slip ratio"))
     across, through = "v", "f"
@@ -145,12 +144,6 @@ class _TireContact(FrictionClutchBase):
 
     def starts_locked(self):
         return self.values["initial_traction_state"] == IN_TRACTION
-
-    def tolerance(self):
-        return self.values["traction_velocity_tolerance"]
-
-    def tolerance_symbol(self, b):
-        return b.p.traction_velocity_tolerance
 
     def validate(self):
         validate_friction(self)
@@ -174,9 +167,7 @@ class _TireContact(FrictionClutchBase):
                                b.option("interpolation_method"), prefix="k_")
         else:
             mu_k = p.kinetic_friction_coefficient
-        signal = b.port("N").u
-        margin = signal - ca.fmax(p.engagement_threshold_force, ENGAGED_FORCE)
-        normal = ca.if_else(margin > 0, signal, 0.0)
+        normal, margin = engaged_normal_force(b.port("N").u, p.engagement_threshold_force)
         b.output("normal_force", normal, "N")
         force_s = p.static_friction_coefficient * normal
         return ca.fmax(mu_k, 0.0) * normal, force_s, -force_s, 0.0, margin
