@@ -2,7 +2,7 @@
 internal to the block."""
 
 from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques
+from drivetrain.library.gears._planetary import sun_planet_ring
 
 CONSTANT = {"friction_model": "constant_efficiency"}
 
@@ -71,28 +71,6 @@ class CompoundPlanetaryGear(Component):
     )
 
     def build(self, b):
-        C, R, S = b.port("C"), b.port("R"), b.port("S")
         g_rp = b.p.ring_to_planet_teeth_ratio
         g_ps = b.p.planet_to_sun_teeth_ratio
-        w_P = b.variable("w_P", "rad/s")
-        u_S, u_P, u_R = S.w - C.w, w_P - C.w, R.w - C.w
-        lam_sp = b.constraint("lam_sp", u_S + g_ps * u_P, "N*m")
-        lam_rp = b.constraint("lam_rp", u_P - g_rp * u_R, "N*m")
-        if b.option("friction_model") == "no_meshing_losses":
-            t_S, t_P1 = lam_sp, g_ps * lam_sp
-            t_P2, t_R = lam_rp, -g_rp * lam_rp
-        else:
-            eta = b.p.sun_planet_and_ring_planet_ordinary_efficiencies
-            threshold = b.p.sun_carrier_and_planet_carrier_velocity_thresholds
-            t_S, t_P1 = mesh_torques(lam_sp, 1.0, u_S, g_ps, u_P, eta[0], eta[0], u_S,
-                                     threshold[0])
-            t_P2, t_R = mesh_torques(lam_rp, 1.0, u_P, -g_rp, u_R, eta[1], eta[1], u_P,
-                                     threshold[1])
-        mu = b.p.sun_carrier_and_planet_carrier_viscous_friction_coefficients
-        b.equation(t_P1 + t_P2 + mu[1] * u_P, "planet torque balance")
-        b.equation(S.t - (t_S + mu[0] * u_S))
-        b.equation(R.t - t_R)
-        b.equation(C.t + S.t + R.t, "carrier reaction")
-        loss = C.t * C.w + R.t * R.w + S.t * S.w
-        b.output("power_dissipated", loss, "W")
-        b.energy(dissipated=loss)
+        sun_planet_ring(b, g_ps, g_rp)
