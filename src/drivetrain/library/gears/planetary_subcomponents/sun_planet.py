@@ -50,11 +50,15 @@ class SunPlanet(Component):
               "Sun-carrier viscous friction coefficient", rule=rules.nonnegative()),
     )
 
+    def planet_sense(self, b):
+        """+1: the planet turns against the sun relative to the carrier (u_S + g u_P = 0)."""
+        return 1.0
+
     def build(self, b):
         C, P, S = b.port("C"), b.port("P"), b.port("S")
         g = b.p.planet_to_sun_teeth_ratio
         u_S, u_P = S.w - C.w, P.w - C.w
-        c_S, c_P = 1.0, g
+        c_S, c_P = 1.0, self.planet_sense(b) * g
         lam = b.constraint("lam", c_S * u_S + c_P * u_P, "N*m")
         if b.option("friction_model") == "constant_efficiency":
             eta = b.p.ordinary_efficiency

@@ -1,12 +1,10 @@
 """Sun-Planet Bevel: a bevel sun wheel S and a bevel planet P held by a carrier C."""
 
-from drivetrain.core import Choice, Component, Param, Rotational, rules
-from drivetrain.library.gears._losses import mesh_torques
-
-CONSTANT = {"friction_model": "constant_efficiency"}
+from drivetrain.core import Choice
+from drivetrain.library.gears.planetary_subcomponents.sun_planet import SunPlanet
 
 
-class SunPlanetBevel(Component):
+class SunPlanetBevel(SunPlanet):
     """Bevel mesh of sun S and planet P, the planet's axle fixed in the carrier C.
 
     With g = N_P/N_S (``planet_to_sun_teeth_ratio``), the velocities relative to the carrier
@@ -41,37 +39,9 @@ class SunPlanetBevel(Component):
     """
 
     library = "gears/planetary_subcomponents"
-    ports = (Rotational("C", "carrier"), Rotational("P", "planet gear wheel"),
-             Rotational("S", "sun gear wheel"))
-    parameters = (
-        Param("planet_to_sun_teeth_ratio", 2.0, "1", "Planet (P) to sun (S) teeth ratio",
-              rule=rules.greater_than(1.0)),
-        Choice("assembly_orientation", ("left", "right"), "Assembly orientation"),
-        Choice("friction_model", ("no_meshing_losses", "constant_efficiency"), "Friction model"),
-        Param("ordinary_efficiency", 0.98, "1", "Ordinary efficiency",
-              rule=rules.in_range(0.0, 1.0, low_open=True), visible=CONSTANT),
-        Param("sun_carrier_velocity_threshold", 0.01, "rad/s", "Sun-carrier velocity threshold",
-              rule=rules.positive(), visible=CONSTANT),
-        Param("sun_carrier_viscous_friction_coefficient", 0.0, "N*m/(rad/s)",
-              "Sun-carrier viscous friction coefficient", rule=rules.nonnegative()),
-    )
+    parameters = (SunPlanet.parameters[:1]
+                  + (Choice("assembly_orientation", ("left", "right"), "Assembly orientation"),)
+                  + SunPlanet.parameters[1:])
 
-    def build(self, b):
-        C, P, S = b.port("C"), b.port("P"), b.port("S")
-        g = b.p.planet_to_sun_teeth_ratio
-        s = 1.0 if b.option("assembly_orientation") == "left" else -1.0
-        u_S, u_P = S.w - C.w, P.w - C.w
-        c_S, c_P = 1.0, s * g
-        lam = b.constraint("lam", c_S * u_S + c_P * u_P, "N*m")
-        if b.option("friction_model") == "constant_efficiency":
-            eta = b.p.ordinary_efficiency
-            t_S, t_P = mesh_torques(lam, c_S, u_S, c_P, u_P, eta, eta, u_S,
-                                    b.p.sun_carrier_velocity_threshold)
-        else:
-            t_S, t_P = c_S * lam, c_P * lam
-        b.equation(S.t - (t_S + b.p.sun_carrier_viscous_friction_coefficient * u_S))
-        b.equation(P.t - t_P)
-        b.equation(C.t + S.t + P.t)
-        loss = S.t * S.w + P.t * P.w + C.t * C.w
-        b.output("power_dissipated", loss, "W")
-        b.energy(dissipated=loss)
+    def planet_sense(self, b):
+        return 1.0 if b.option("assembly_orientation") == "left" else -1.0
