@@ -191,8 +191,10 @@ def test_belt_pulley_maximum_tension_stops_the_run_with_partial_results(solver):
     assert str(info.value).startswith("p: belt tension at end B reached the belt maximum "
                                       "tension at t = 0.539")
     partial = info.value.partial_result
-    step = 1e-9 if solver == "variable" else 2e-4      # located exactly / within a step
-    assert t_fail <= partial.time[-1] + 1e-12 and partial.time[-1] < t_fail + step
+    if solver == "variable":  # located exactly
+        assert t_fail <= partial.time[-1] + 1e-12 and partial.time[-1] < t_fail + 1e-9
+    else:  # located inside the step, on the discrete solution
+        assert partial.time[-1] == pytest.approx(t_fail, abs=1e-5)
     assert partial["p.tension_b"][-1] == pytest.approx(500.0, rel=1e-5)
     assert np.all(partial["p.tension_b"][:-1] < 500.0)
     assert len(partial.time) > 100                      # the rows before the failure

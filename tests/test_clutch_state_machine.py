@@ -312,7 +312,7 @@ def test_a_lock_between_two_prescribed_motions_is_a_clear_error():
         model.connect(f"{side}_src.R", port)
     signals(model, tK=5.0)
     for settings in SOLVERS:
-        with pytest.raises(dt.SimulationError, match="'c': locks at t = (0.9999|1) s") as info:
+        with pytest.raises(dt.SimulationError, match=r"'c': locks at t = (0.9999\d*|1) s") as info:
             model.simulate(stop_time=2.0, **settings)
         assert "prescribe" in str(info.value) and "10 (rad/s)/s" in str(info.value)
         partial = info.value.partial_result

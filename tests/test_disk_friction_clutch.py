@@ -138,7 +138,7 @@ def test_defaults_follow_the_reference():
 
 
 @pytest.mark.parametrize("solver", ["variable", "fixed"])
-def test_coupled_clutches_reference(tmp_path, solver):
+def test_coupled_clutches_reference(tmp_path, solver, both_paths):
     if not (SHARED / "reference" / "CoupledClutches.yaml").exists():
         pytest.skip("reference cases not present")
     model = dt.load(SHARED / "reference" / "CoupledClutches.yaml")

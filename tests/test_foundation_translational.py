@@ -742,7 +742,7 @@ def test_energy_balance_closes_with_trapezoidal_at_1ms():
 
 # ---- the published reference: Modelica's Oscillator --------------------------------------
 
-def test_oscillator_reference_case(tmp_path):
+def test_oscillator_reference_case(tmp_path, both_paths):
     reference = SHARED / "reference"
     if not reference.is_dir():
         pytest.skip("../shared/reference is not present")

@@ -721,7 +721,7 @@ def test_energy_balance_of_a_lossy_gear_train():
     assert np.max(np.abs(result["J3.w"])) > 0.1
 
 
-def test_reference_model_first(tmp_path):
+def test_reference_model_first(tmp_path, both_paths):
     reference = SHARED / "reference"
     if not (reference / "First.yaml").is_file():
         pytest.skip("../shared/reference is not present")

@@ -189,42 +189,64 @@ def select_columns(observables, log):
 
 
 class Recorder:
-    """Collects solver states; turns them into a SimulationResult on demand."""
+    """Collects solver states in growing arrays; turns them into a SimulationResult on demand.
+
+    Compiled solver loops write rows straight into the arrays (``room``, then ``commit``); the
+    Python side adds single rows (``add``).  A row at the time of the last one replaces it, so
+    an event's row holds the values after the event."""
 
     def __init__(self, runtime, log="all", progress=None):
         self.runtime = runtime
         self.progress = progress
         self.columns = select_columns(runtime.compiled.observables, log)
-        self.times, self.ys, self.yps, self.ms = [], [], [], []
+        self.count = 0
+        self.times = np.zeros(0)
+        self.ys = np.zeros((0, runtime.n))
+        self.yps = np.zeros((0, runtime.n))
+        self.ms = np.zeros((0, runtime.m.size))
         self.steps = 0
         self.stats = {}
 
+    def room(self, rows):
+        """Make room for ``rows`` more rows; returns the arrays (times, ys, yps) to write to,
+        from row ``self.count`` on."""
+        needed = self.count + rows
+        if needed > self.times.shape[0]:
+            capacity = max(needed, 2 * self.times.shape[0], 64)
+            for name in ("times", "ys", "yps", "ms"):
+                old = getattr(self, name)
+                grown = np.zeros((capacity,) + old.shape[1:])
+                grown[:self.count] = old[:self.count]
+                setattr(self, name, grown)
+        return self.times, self.ys, self.yps
+
+    def commit(self, count):
+        """``count`` rows written after row ``self.count``, all in the current modes."""
+        if count <= self.count:
+            return
+        self.ms[self.count:count] = self.runtime.m
+        self.count = count
+        if self.progress is not None:
+            self.progress(float(self.times[count - 1]))
+
     def add(self, t, y, yp):
         t = float(t)
-        if self.times and t <= self.times[-1] + 1e-13 * (1.0 + abs(t)):
-            self.times.pop(), self.ys.pop(), self.yps.pop(), self.ms.pop()
-        self.times.append(t)
-        self.ys.append(np.array(y, dtype=float))
-        self.yps.append(np.array(yp, dtype=float))
-        self.ms.append(self.runtime.m.copy())
-        if self.progress is not None:
-            self.progress(t)
-
-    def add_block(self, times, ys, yps):
-        for t, y, yp in zip(times, ys, yps):
-            self.add(t, y, yp)
+        if self.count and t <= self.times[self.count - 1] + 1e-13 * (1.0 + abs(t)):
+            self.count -= 1
+        self.room(1)
+        self.times[self.count] = t
+        self.ys[self.count] = y
+        self.yps[self.count] = yp
+        self.commit(self.count + 1)
 
     def result(self):
         rt = self.runtime
         compiled = rt.compiled
-        count = len(self.times)
-        values = np.zeros((count, len(self.columns)))
-        stored = np.zeros(count)
-        observed_all = rt.observe_rows(self.times, self.ys, self.yps, self.ms)
-        if count:
-            values = observed_all[:, self.columns]
-            stored = observed_all[:, compiled.energy_columns[0]]
-        ys = np.array(self.ys) if count else np.zeros((0, rt.n))
+        count = self.count
+        times, ys, yps, ms = (a[:count] for a in (self.times, self.ys, self.yps, self.ms))
+        observed_all = rt.observe_rows(times, ys, yps, ms)
+        values = observed_all[:, self.columns]
+        stored = observed_all[:, compiled.energy_columns[0]]
         supplied_index, dissipated_index = compiled.accumulators
         energy = (ys[:, supplied_index], stored, ys[:, dissipated_index]) if count else None
         names = [compiled.observables[i][0] for i in self.columns]
@@ -234,4 +256,5 @@ class Recorder:
         stats = dict(self.stats)
         stats.setdefault("steps", self.steps)
         stats["events"] = len(rt.events)
-        return SimulationResult(self.times, names, units, values, rt.events, stats, energy, modes)
+        return SimulationResult(times.copy(), names, units, values, rt.events, stats, energy,
+                                modes)

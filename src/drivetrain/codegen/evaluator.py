@@ -1,10 +1,11 @@
 """Evaluating generated functions with CasADi's own virtual machine.
 
-The functions that run only at events, output times and initialisation (observed quantities,
-initial-value conditions, switched constraints) are kept as serialized CasADi functions: they
-need no compilation at all, and ``observe_rows`` evaluates all result rows in one call.  The
-hot functions of a very large model (residual, Jacobian, roots) are evaluated the same way when
-compiling them would take longer than it saves (see ``compile.compiler.JIT_INSTRUCTION_LIMIT``).
+Every function of a compiled system is kept as a serialized CasADi function.  The ones that
+run only at events and at initialisation (initial-value conditions, switched constraints) are
+always evaluated this way: they need no compilation at all.  Without machine code
+(DRIVETRAIN_JIT=0, or an operation the code generator cannot translate) the hot functions and
+the observed quantities are evaluated this way too; ``rows`` evaluates all result rows in one
+call.
 """
 
 import numpy as np

@@ -4,16 +4,19 @@ Pipeline: build every block's equations on shared node variables; add the node b
 through variables at a node sum to zero); eliminate aliases; check the structure; reduce the
 index (Pantelides, dummy derivatives); lay the unknowns out in ``y``; generate the residual
 F(t, y, y', p, m), its sparse Jacobian dF/dy + cj dF/dy', zero-crossing functions, observed
-quantities, initial-value conditions and switched-constraint functions; write them as Python
-source and load it (compiled by numba unless DRIVETRAIN_JIT=0).
+quantities, initial-value conditions and switched-constraint functions as CasADi functions, and
+compile the ones that run per step or per row to machine code (``codegen/native.py``) unless
+DRIVETRAIN_JIT=0, which evaluates them all with CasADi's virtual machine.
 
 The result depends only on the structure of the model (block types, options, vector sizes,
 connections); numbers enter at run time through the parameter vector ``p`` and the mode vector
-``m``.  Compiled systems are cached on disk by a hash of that structure and of this package.
+``m``.  Compiled systems, their machine code included, are cached on disk by a hash of that
+structure and of this package, so a cache hit compiles nothing.
 """
 
 import functools
 import hashlib
+import logging
 import pathlib
 import pickle
 
@@ -22,11 +25,25 @@ import numpy as np
 from ..codegen.evaluator import CasadiFunctions
 from ..errors import StructureError
 
+LOG = logging.getLogger("drivetrain.compile")
 SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
-# above this many instructions in the residual, Jacobian and roots together, numba would spend
-# a minute or more compiling straight-line code (measured: 7500 lines, 66 s); such models
-# are evaluated by CasADi's virtual machine instead (DRIVETRAIN_JIT=always compiles them anyway)
-JIT_INSTRUCTION_LIMIT = 4000
+
+
+def jit_enabled():
+    """False when DRIVETRAIN_JIT is 0 (or false, no, off): no machine code, CasADi evaluates."""
+    import os
+
+    return os.environ.get("DRIVETRAIN_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
+
+
+def cache_dir():
+    """The folder of compiled systems: DRIVETRAIN_CACHE, default ~/.cache/drivetrain."""
+    import os
+
+    root = os.environ.get("DRIVETRAIN_CACHE")
+    path = pathlib.Path(root) if root else pathlib.Path.home() / ".cache" / "drivetrain"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
 
 
 @functools.lru_cache(maxsize=1)
@@ -45,9 +62,7 @@ def structure_key(flat):
     parts.append(repr(sorted((d.name, tuple(m)) for d, m in flat.nodes)))
     parts.append(repr(sorted((s, tuple(k)) for s, k in flat.nets)))
     parts.append(repr(sorted((name, tuple(ends)) for name, ends in flat.exposed.items())))
-    from ..codegen.module import jit_enabled, jit_without_limit
-
-    parts.append(f"jit={jit_enabled()},{jit_without_limit()}")
+    parts.append(f"jit={jit_enabled()}")
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:24]
 
 
@@ -78,59 +93,33 @@ class CompiledSystem:
         self.n_differentiated = 0
         self.dummies = []
         self.equation_labels = []     # (path, label) of each residual
-        self.functions = None         # CasadiFunctions: the functions not in the module
-        self.jit_allowed = True       # small enough for numba to compile the module
-        self.module_body = ""
-        self.module = None
+        self.functions = None         # CasadiFunctions: every function, evaluated by CasADi
+        self.object_code = None       # machine code of the hot functions (bytes), or None
+        self.follows_rates = None     # bool array: algebraic unknowns found with the rates
+        self.native = None            # the loaded machine code (codegen.native.NativeModel)
 
     @property
     def n(self):
         return len(self.slot_names)
 
     def load(self):
-        from ..codegen.module import load_module
+        """Link the machine code into this process (once); without it CasADi evaluates."""
+        if self.object_code is not None and self.native is None:
+            from ..codegen import machine_code
+            from ..codegen.native import NativeModel
+            from ..solve.sundials import accessor_symbols
 
-        if self.module is None:
-            self.module = load_module(self.module_body, jit=self.jit_allowed)
-        return self.module
-
-    def compile_machine_code(self, p, m):
-        """Have numba compile the hot functions now, as their first call would, and when it
-        cannot (its type inference has limits), warn and run the same functions as plain
-        Python instead of stopping with numba's error."""
-        residual = getattr(self.module, "residual", None)
-        if getattr(residual, "signatures", True):  # plain Python, or compiled already
-            return
-        import warnings
-
-        from numba.core.errors import NumbaError
-
-        from ..codegen.module import load_module
-
-        y = np.zeros(self.n)
-        try:
-            self.module.residual(0.0, y, y.copy(), p, m, np.zeros(self.n))
-            self.module.jacobian(0.0, y, y.copy(), p, m, 1.0, np.zeros(self.sizes["jac_nnz"]))
-            self.module.roots(0.0, y, y.copy(), p, m, np.zeros(self.sizes["roots"]))
-        except NumbaError as problem:
-            first_line = str(problem).strip().splitlines()[0]
-            warnings.warn(f"numba could not compile the generated code ({first_line}); "
-                          "running it as plain Python, which is slower", RuntimeWarning,
-                          stacklevel=2)
-            self.module = load_module(self.module_body, jit=False)
-        except Exception:  # compiled, but the trial state itself is not evaluable: fine
-            pass
+            self.native = NativeModel(machine_code.load(self.object_code, accessor_symbols()))
+        return self.native
 
     def __getstate__(self):
         state = dict(self.__dict__)
-        state["module"] = None
+        state["native"] = None
         return state
 
 
 def compile_network(flat, use_cache=True):
     key = structure_key(flat)
-    from ..codegen.module import cache_dir
-
     path = cache_dir() / f"system_{key}.pkl"
     if use_cache and path.exists():
         try:
@@ -188,9 +177,6 @@ def _compile(flat):
     from ..core.builder import Builder, PortHandle
     from . import structure
     from .symbolic import SymbolicSystem
-    from ..codegen.pysource import function_source
-    from ..codegen.module import module_source
-    from ..solve.fixed import FIXED_STEP_SOURCE
 
     system = SymbolicSystem()
     handles = {path: {} for path in flat.leaves}
@@ -284,7 +270,10 @@ def _compile(flat):
     names = ["t", "y", "yp", "p", "m"]
 
     F = ca.vertcat(*[e for e, _, _ in system.equations])
-    jac = ca.jacobian(F, Y) + cj * ca.jacobian(F, YP)
+    dF_dy, dF_dyp = ca.jacobian(F, Y), ca.jacobian(F, YP)
+    jac = dF_dy + cj * dF_dyp
+    compiled.follows_rates = _follows_rates(dF_dy.sparsity(), dF_dyp.sparsity(),
+                                            compiled.differential)
     jac_sparse = ca.Function("jacobian", inputs + [cj], [jac])
     sparsity = jac.sparsity()
     compiled.jac_rows = np.array(sparsity.row(), dtype=np.int64)
@@ -316,28 +305,79 @@ def _compile(flat):
 
     hot = [ca.Function("residual", inputs, [F]), jac_sparse,
            ca.Function("roots", inputs, [vector(roots)])]
-    cold = [ca.Function("observe", inputs, [vector(observed)]),
+    observe = ca.Function("observe", inputs, [vector(observed)])
+    cold = [observe,
             ca.Function("fixings", inputs, [vector(fix)]),
             ca.Function("fixings_jacobian", inputs, [fix_jac]),
             ca.Function("switched", inputs, [vector(sw)]),
             ca.Function("switched_active", inputs, [vector(sw_active)]),
             ca.Function("switched_jacobian", inputs, [sw_jac])]
-    instructions = sum(f.n_instructions() for f in hot)
-    from ..codegen.module import jit_without_limit
-
-    compiled.jit_allowed = jit_without_limit() or instructions <= JIT_INSTRUCTION_LIMIT
-    if not compiled.jit_allowed:
-        cold += hot  # evaluated by CasADi: compiling them would cost more than it saves
-    compiled.functions = CasadiFunctions({f.name(): f.serialize() for f in cold})
-    sources = [function_source(hot[0], "residual", names),
-               function_source(hot[1], "jacobian", names + ["cj"]),
-               function_source(hot[2], "roots", names)]
+    compiled.functions = CasadiFunctions({f.name(): f.serialize() for f in hot + cold})
     compiled.sizes = {"roots": len(roots), "observe": len(observed), "fixings": len(fix),
                       "switched": len(sw), "jac_nnz": int(sparsity.nnz()),
                       "fix_nnz": int(fix_jac.nnz()), "sw_nnz": int(sw_jac.nnz()),
-                      "instructions": instructions}
-    compiled.module_body = module_source(sources, FIXED_STEP_SOURCE)
+                      "instructions": sum(f.n_instructions() for f in hot + [observe])}
+    if jit_enabled():
+        compiled.object_code = _machine_code(hot, observe, len(slots), len(system.modes),
+                                             len(observed))
     return compiled
+
+
+def _machine_code(hot, observe, n, n_modes, n_observed):
+    """Object code of the hot functions and the observed quantities; None (CasADi evaluates
+    them) when an operation has no translation."""
+    from ..codegen.llvm_ir import Untranslatable
+    from ..codegen.native import model_object_code
+
+    try:
+        return model_object_code(*hot, observe, {"y": n, "m": n_modes, "observe": n_observed})
+    except Untranslatable as problem:
+        LOG.warning("%s; this model's functions are evaluated by CasADi, which is slower",
+                    problem)
+        return None
+
+
+def _follows_rates(dF_dy, dF_dyp, differential):
+    """Which algebraic unknowns are solved together with, or from, the rates of the states.
+
+    Consistency at a given t and state x determines the rates x' and the algebraic unknowns z
+    from F(t, x, x', z) = 0, whose matrix has the columns dF/dz and dF/dx'.  Match each unknown
+    to an equation; an unknown depends on the unknowns its matched equation contains.  The
+    algebraic unknowns reachable from a rate this way (a damper's torque, a relative velocity)
+    behave like derivatives: their local error is the states' error over the step, so an error
+    test on them forces needless tiny steps.  The others follow from the states alone (a
+    signal, a spring's torque) and keep their error test."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import breadth_first_order, maximum_bipartite_matching
+
+    n = differential.size
+    rows, cols = [], []
+    for pattern, keep in ((dF_dy, ~differential), (dF_dyp, differential)):
+        pattern_rows, pattern_cols = np.array(pattern.row()), np.array(pattern.get_col())
+        chosen = keep[pattern_cols] if pattern_cols.size else np.zeros(0, dtype=bool)
+        rows.append(pattern_rows[chosen])
+        cols.append(pattern_cols[chosen])
+    rows, cols = np.concatenate(rows).astype(int), np.concatenate(cols).astype(int)
+    follows = np.zeros(n, dtype=bool)
+    if n == 0 or not differential.any():
+        return follows
+    matrix = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+    equation_of = maximum_bipartite_matching(matrix.tocsc(), perm_type="row")
+    matched = equation_of >= 0
+    # an edge j -> i when the equation matched to unknown i contains unknown j
+    unknown_of_equation = np.full(n, -1)
+    unknown_of_equation[equation_of[matched]] = np.flatnonzero(matched)
+    edge_to = unknown_of_equation[rows]
+    keep = edge_to >= 0
+    source = n  # one extra node before every rate
+    sources = np.flatnonzero(differential)
+    graph = sp.csr_matrix((np.ones(keep.sum() + sources.size),
+                           (np.concatenate([cols[keep], np.full(sources.size, source)]),
+                            np.concatenate([edge_to[keep], sources]))), shape=(n + 1, n + 1))
+    reached = breadth_first_order(graph, source, directed=True, return_predecessors=False)
+    follows[reached[reached < n]] = True
+    follows[differential] = False
+    return follows
 
 
 class _Point:

@@ -102,7 +102,7 @@ class Model(Network):
         try:
             self._run(runtime, recorder, flat, settings)
         except InitializationError as problem:
-            if not recorder.times:  # no consistent start: nothing to keep
+            if not recorder.count:  # no consistent start: nothing to keep
                 raise
             # no consistent state after an event: the run stops there, keeping what it computed
             raise runtime.failure(f"simulation of {self.name!r} stopped: {problem}",
@@ -136,7 +136,7 @@ class Model(Network):
             recorder.add(runtime.t0, runtime.y, runtime.yp)
             runtime.check_guards(runtime.t0, runtime.y, runtime.yp, recorder)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
-                      settings["nonlinear_iterations"], settings["output_interval"])
+                      settings["nonlinear_iterations"], settings["output_interval"], events)
 
 
 def output_grid(start, stop, interval):

@@ -43,8 +43,7 @@ class Runtime:
         self.components = flat.leaves
         self.p = bind_parameters(compiled, flat)
         self.m = np.array([float(initial) for _, _, initial, _, _ in compiled.modes])
-        compiled.compile_machine_code(self.p, self.m)
-        self.module = compiled.module
+        self.native = compiled.load()
         self.mode_index = {(path, name): i for i, (path, name, *_) in enumerate(compiled.modes)}
         self.observable_index = {name: i for i, (name, _, _) in enumerate(compiled.observables)}
         self.t0 = float(start_time)
@@ -73,29 +72,25 @@ class Runtime:
         self._swj = np.zeros(sizes["sw_nnz"])
         self.n_zero_crossings = len(compiled.zero_crossings)
         self._functions = compiled.functions
-        self._casadi_hot = "residual" in compiled.functions
 
     # ---- generated functions -------------------------------------------------------------
-    # residual, Jacobian and roots come from the generated module (numba or plain Python), or
-    # from CasADi for very large models; the others are always CasADi functions.  The *_into
-    # forms write into a given array (the solvers' hot path); the plain forms return a copy.
+    # the hot functions and the observed quantities run as machine code when the model has it
+    # (native), else CasADi evaluates them; the others are always CasADi functions.  The
+    # *_into forms write into a given array; the plain forms return a copy.
+    def _evaluate(self, name, out, t, y, yp, *extra):
+        if self.native is not None:
+            getattr(self.native, name)(t, y, yp, self.p, self.m, *extra, out)
+            return out
+        return self._functions.into(name, out, t, y, yp, self.p, self.m, *extra)
+
     def residual_into(self, t, y, yp, out):
-        if self._casadi_hot:
-            return self._functions.into("residual", out, t, y, yp, self.p, self.m)
-        self.module.residual(t, y, yp, self.p, self.m, out)
-        return out
+        return self._evaluate("residual", out, t, y, yp)
 
     def jacobian_into(self, t, y, yp, cj, out):
-        if self._casadi_hot:
-            return self._functions.into("jacobian", out, t, y, yp, self.p, self.m, cj)
-        self.module.jacobian(t, y, yp, self.p, self.m, cj, out)
-        return out
+        return self._evaluate("jacobian", out, t, y, yp, cj)
 
     def roots_into(self, t, y, yp, out):
-        if self._casadi_hot:
-            return self._functions.into("roots", out, t, y, yp, self.p, self.m)
-        self.module.roots(t, y, yp, self.p, self.m, out)
-        return out
+        return self._evaluate("roots", out, t, y, yp)
 
     def residual(self, t, y, yp):
         return self.residual_into(t, y, yp, self._r).copy()
@@ -110,11 +105,16 @@ class Runtime:
         return self._functions.into(name, buffer, t, y, yp, self.p, self.m).copy()
 
     def observe(self, t, y, yp):
-        return self._cold("observe", self._obs, t, y, yp)
+        return self._evaluate("observe", self._obs, t, y, yp).copy()
 
     def observe_rows(self, times, ys, yps, ms):
         """Observed quantities for many rows at once (rows x quantities)."""
-        return self._functions.rows("observe", times, ys, yps, self.p, ms)
+        if self.native is None:
+            return self._functions.rows("observe", times, ys, yps, self.p, ms)
+        out = np.zeros((len(times), self.compiled.sizes["observe"]))
+        if len(times):
+            self.native.observe_rows(np.asarray(times, dtype=float), ys, yps, self.p, ms, out)
+        return out
 
     def fixings(self, t, y, yp):
         return self._cold("fixings", self._fix, t, y, yp)
@@ -331,14 +331,23 @@ class Runtime:
         function's zero is not nudged back and forth across it)."""
         return self.decide_modes(t, np.array(y), np.array(yp), recorder)
 
+    def violated_guard(self, t, y, yp, at_root=False):
+        """(block, message) of the first guard of a block violated (at a root: reached), or
+        None."""
+        if not self.compiled.guards:
+            return None
+        g = self.roots(t, y, yp)[self.n_zero_crossings:]
+        for value, guard in zip(g, self.compiled.guards):
+            if value > 0 or (at_root and value > -1e-9 * (1.0 + abs(value))):
+                return guard
+        return None
+
     def check_guards(self, t, y, yp, recorder, at_root=False):
         """Stop with an error when a guard of a block is violated (at a root: reached)."""
-        if not self.compiled.guards:
-            return
-        g = self.roots(t, y, yp)[self.n_zero_crossings:]
-        for value, (path, message) in zip(g, self.compiled.guards):
-            if value > 0 or (at_root and value > -1e-9 * (1.0 + abs(value))):
-                raise self.failure(f"{path}: {message} at t = {t:.6g} s", recorder)
+        guard = self.violated_guard(t, y, yp, at_root)
+        if guard is not None:
+            path, message = guard
+            raise self.failure(f"{path}: {message} at t = {t:.6g} s", recorder)
 
     def failure(self, message, recorder):
         partial = recorder.result() if recorder is not None else None
