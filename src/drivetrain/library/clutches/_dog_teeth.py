@@ -1,7 +1,7 @@
 """Helpers of the Dog Clutch and the synchronizers built on it (not blocks themselves).
 
-``UnboundedParam``: the maximum engagement velocity defaults to infinity on the reference's
-pages, which the unit parser does not accept; this parameter takes ``inf`` (a float, or a
+``UnboundedParam``: the maximum engagement velocity defaults to infinity in the reference,
+which the unit parser does not accept; this parameter takes ``inf`` (a float, or a
 string "inf" / "Inf" with or without a unit) as well as any finite value.
 
 ``side``: which side of a threshold a quantity is on, with the direction of its rate deciding

@@ -36,9 +36,9 @@ class ConeClutch(FrictionClutchBase):
     mode logged as ``mode``: +1 forward, 0 locked, -1 reverse) is FrictionClutchBase's;
     dissipated power |w * tau_K| while slipping, zero while locked.
 
-    The Cone Clutch page gives no ranges for the geometry; the ones checked here are those its
+    The reference gives this block no ranges for the geometry; the ones checked here are those its
     cone-clutch tab in the Synchronizer states: both diameters positive, the minimum diameter
-    smaller than the maximum, 0 < alpha <= 90 deg.  The page has no de-rating factor, number of
+    smaller than the maximum, 0 < alpha <= 90 deg.  The reference has no de-rating factor, number of
     surfaces or viscous drag, so neither has the block.
     """
 

@@ -47,7 +47,7 @@ class DogClutch(FrictionClutchBase):
     Friction clutch approximation.  A friction clutch (FrictionClutchBase's state machine,
     mode ``mode``: +1, 0 locked, -1) whose static and kinetic torque grow linearly with the
     overlap, tau = tau_max * clamp((z - z_gap - h_o) / (h - h_o), 0, 1): zero at the minimum
-    overlap, tau_max fully engaged.  The page gives no kinetic friction and no velocity
+    overlap, tau_max fully engaged.  The reference gives no kinetic friction and no velocity
     tolerance for it: an engaged clutch that slips transmits the same tau (so it synchronises
     and locks), and it locks within 1e-3 rad/s.
 
@@ -57,7 +57,7 @@ class DogClutch(FrictionClutchBase):
     backlash of width delta: t = 0 for |phi| < delta/2, and otherwise
     t = -(k (phi -+ delta/2) + mu_R w), the flank contact (``contact``) being a mode as in
     the Rotational Hard Stop.  The normal force on the sliding teeth is F_N = |t| / r
-    (r the teeth mean radius); the tanh velocity threshold v_th, not a parameter on the page,
+    (r the teeth mean radius); the tanh velocity threshold v_th, not a parameter of the reference,
     is 0.01 m/s.  No static friction, no locking.
 
     Energy: the stops and teeth store k p^2 / 2; the stops' and teeth's damping, the linkage
@@ -67,10 +67,10 @@ class DogClutch(FrictionClutchBase):
     starts a contact with stored energy that no port supplied; the shift then does not
     balance energy exactly (as for the real teeth, whose impact the model does not resolve).
 
-    Where the page is silent or unclear: its port table names R the hub and H the ring, but
+    Where the reference is silent or unclear: its port table names R the hub and H the ring, but
     its slip is w_R - w_H and the synchronizers call R the ring; R is the ring here.  The
-    linkage travel direction (a heading without text on the page) takes the Synchronizer's
-    two options.  The teeth face the gaps when |phi| <= delta/2.  Rules the page does not
+    linkage travel direction (a heading without text in the reference) takes the Synchronizer's
+    two options.  The teeth face the gaps when |phi| <= delta/2.  Rules the reference does not
     print but the geometry needs: the tooth overlap to engage below the tooth height, a whole
     number of teeth, a backlash below the tooth pitch.  The maximum engagement velocity may
     be ``inf`` (the default).
@@ -199,7 +199,7 @@ class DogClutch(FrictionClutchBase):
             self._build_dynamic(b)
         else:
             # the state machine's base and follower are H and R, so its slip w_F - w_B is the
-            # page's w_R - w_H; friction() adds the linkage and keeps its power aside
+            # the reference's w_R - w_H; friction() adds the linkage and keeps its power aside
             clutch_power = self.build_friction(b, b.port("H"), b.port("R"),
                                                dissipation="clutch_power_dissipated")
             b.output("power_dissipated", clutch_power + self._linkage_power, "W")

@@ -30,7 +30,7 @@ class DoubleSidedSynchronizer(Composite):
       (+z_c) is cone B's normal force, the lower bound (-z_c) cone A's (through [pull], a gain
       of -1; each cone counts a negative force as zero).
 
-    The page's description of the assembly mentions "two modified Dog Clutch blocks" where
+    The reference's description of the assembly mentions "two modified Dog Clutch blocks" where
     the schematic and the text mean two modified Cone Clutches; that is what is built.  Other
     choices (thresholds, the tab-named viscous friction coefficients, the zero-drag case) are
     as for the Synchronizer; see its docstring.  Initial states: A states need negative

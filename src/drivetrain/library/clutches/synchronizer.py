@@ -12,7 +12,7 @@ INITIAL_STATES = ("both_clutches_unlocked", "cone_clutch_locked", "both_clutches
 class Synchronizer(Composite):
     """Synchronizer between the ring R and the hub H, shifted by the linkage S.
 
-    Built as the page describes it (inner names in brackets, logged as ``<block>.<inner>.*``):
+    Built as the reference describes it (inner names in brackets, logged as ``<block>.<inner>.*``):
 
     * a Dog Clutch [dog] between R (its ring R) and H (its hub H), its shift linkage on S:
       all the Dog Clutch tab and the dog-clutch entries of the Shift Linkages tab; its
@@ -32,10 +32,10 @@ class Synchronizer(Composite):
     cone's friction brings R and H together; a force beyond the peak force pushes S through
     the detent to the dog clutch, whose teeth enter once the slip is below the maximum
     engagement speed (and, with backlash, the teeth face the gaps), and engage beyond the
-    tooth overlap.  X1 and X2 are the signed positions (the page calls them magnitudes; for a
+    tooth overlap.  X1 and X2 are the signed positions (the reference calls them magnitudes; for a
     negative travel direction they are negative, as for the Double-Sided Synchronizer).
 
-    Choices where the page is silent: the contact surface minimum diameter (100 mm) is the
+    Choices where the reference is silent: the contact surface minimum diameter (100 mm) is the
     Cone Clutch's default; the threshold force defaults to 0 N (the cone's normal force falls
     through any positive threshold when the linkage passes the detent, and the Cone Clutch's
     torque steps there, which the consistent-state solve at that event cannot always
@@ -43,9 +43,9 @@ class Synchronizer(Composite):
     the shift linkages' viscous friction acts on S (in the Dog Clutch), and a zero value is
     passed on as 1e-9 N/(m/s) (the Dog Clutch's massless linkage needs a drag); the tab-named
     ``detent_viscous_friction_coefficient`` and ``shift_linkages_viscous_friction_coefficient``
-    resolve the page's two "Viscous friction coefficient" labels.  Initial states: the dog
+    resolve the reference's two "Viscous friction coefficient" labels.  Initial states: the dog
     clutch starts engaged (locked) in ``both_clutches_locked``, the cone clutch locked in both
-    locked states; the positions must then lie beyond the engagement thresholds (the page's
+    locked states; the positions must then lie beyond the engagement thresholds (the reference's
     table).  The dog clutch's position is used as given (a must when set); the cone linkage's
     is made consistent with it: a cone that starts locked is seated on its stop where the
     detent presses it with the stop's force, F_d(x - x_c) = k_c (x_c - z_c) (z_c when the

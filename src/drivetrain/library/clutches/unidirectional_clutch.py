@@ -7,7 +7,7 @@ from drivetrain.library.clutches._friction_clutch import FrictionClutchBase
 
 POSITIVE = "from_hub_to_ring_for_positive_rotation"
 NEGATIVE = "from_hub_to_ring_for_negative_rotation"
-# The page has no velocity tolerance; the state machine's band only serves its break-away
+# The reference has no velocity tolerance; the state machine's band only serves its break-away
 # bookkeeping and the hysteresis of a free-wheeling slip's sign, so it is kept tiny: the slip
 # is reset to zero from at most this value when the clutch locks.
 TOLERANCE = 1e-9  # rad/s

@@ -16,7 +16,7 @@ INERTIA_OPTIONS = ("no_inertia", "specify_inertia_and_initial_velocity")
 
 
 def _pulley(tab, radius, bearing, inertia, visible):
-    """The parameters of one pulley tab; the names carry the tab (MODEL_FORMAT's rule for
+    """The parameters of one pulley tab; the names carry the tab (the naming rule for
     labels that two tabs share), the descriptions the tab and the dialog label."""
     label = f"Pulley {tab.upper()}:"
     return (
@@ -72,7 +72,7 @@ class BeltDrive(Component):
     branches are compliant: with inextensible wraps, one rigid branch would tie the two wraps
     together and leave the other branch nothing to stretch.
 
-    Choices where the page is silent: the pre-tension is the tension of each belt at rest and
+    Choices where the reference is silent: the pre-tension is the tension of each belt at rest and
     must not be negative (a belt carries no compression; the reference's remark that a negative
     value tightens the other branch of A belongs to a model with one compliant branch);
     stiffness, damping (needed to fix the slip velocities when both pulleys slide) and the

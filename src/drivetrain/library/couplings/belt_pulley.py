@@ -39,7 +39,7 @@ class BeltPulley(Component):
     ``power_dissipated`` (and ``w`` with inertia).  Belt maximum tension (per belt, each belt
     carrying 1/N of the tension) stops the run with an error when either end meets it.  The
     tension warning adds the mode ``tension_lost`` (an event when an end's tension crosses
-    zero) and a Python warning.  The sheave angle must lie in (0, 180) deg (the page prints no
+    zero) and a Python warning.  The sheave angle must lie in (0, 180) deg (the reference prints no
     rule; other values make no groove).
     """
 

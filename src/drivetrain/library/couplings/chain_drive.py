@@ -30,7 +30,7 @@ class ChainDrive(Component):
     x < -S/2) records each change as an event.  The chain tension |F| meeting the chain
     maximum tension stops the run with an error.  Energy: stored k (|x| - S/2)^2 / 2 beyond
     the slack; dissipated b (dx/dt)^2 + mu_A w_A^2 + mu_B w_B^2 (``power_dissipated``).
-    Logged: ``x``, ``v`` (= dx/dt), ``f`` (= F, as the reference signs it).  The page prints
+    Logged: ``x``, ``v`` (= dx/dt), ``f`` (= F, as the reference signs it).  The reference prints
     no rules; here radii and stiffness must be greater than zero, slack, damping and viscous
     coefficients at least zero; the initial displacement may lie outside the slack (a chain
     that starts stretched).

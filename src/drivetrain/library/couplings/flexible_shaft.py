@@ -19,7 +19,7 @@ class FlexibleShaft(Component):
 
     Lumping: each segment is a spring N k with a damper b_s across it.  The inertia is split
     into N + 1 parts, J/(2N) at each end and J/N at the N - 1 inner nodes (the consistent
-    "half a segment at each end" partition of a uniform shaft; the page's figure is not
+    "half a segment at each end" partition of a uniform shaft; the reference's figure is not
     available, only that there are N + 1 parts).  Node 0 is the port B, node N the port F:
 
         J_0 dw_0/dt = t_B - tau_1 - mu_B w_0,   J_i dw_i/dt = tau_i - tau_{i+1},
@@ -27,7 +27,7 @@ class FlexibleShaft(Component):
         tau_i = N k phi_i + b_s (w_{i-1} - w_i)
 
     (through variables are what the network applies to the shaft; phi_i > 0 passes positive
-    torque from B towards F).  Internal damping: the page gives "2 c / w_N", w_N = sqrt(2 k / J)
+    torque from B towards F).  Internal damping: the reference gives "2 c / w_N", w_N = sqrt(2 k / J)
     (the N = 1 shaft with B held), per segment "2 c N / w_N"; we read these as the factor of
     stiffness-proportional damping, so the damper across a segment is b_s = (2 c / w_N) N k.
     With N = 1 and B held, the single mode then has exactly the damping ratio c.  The viscous
@@ -40,7 +40,7 @@ class FlexibleShaft(Component):
     (B relative to F), ``power_dissipated``.  Stored energy sum J_i w_i^2/2 + N k phi_i^2/2;
     dissipated sum b_s (w_{i-1} - w_i)^2 + mu_B w_0^2 + mu_F w_N^2.
 
-    The page prints no rules for the stiffness, inertia and damping ratio; we require k > 0,
+    The reference prints no rules for the stiffness, inertia and damping ratio; we require k > 0,
     J > 0, c >= 0, a whole number N >= 1 and, for an annular shaft, d < D.
     """
 

@@ -23,7 +23,7 @@ class RopeDrum(Component):
     tension warning adds the mode ``tension_lost`` (an event when either tension crosses
     zero) and a Python warning.  The option values are the reference's labels without the
     leading article, ``ends_move_in_the_same_direction`` and
-    ``ends_move_in_opposite_direction`` (the page spells them both with and without it).
+    ``ends_move_in_opposite_direction`` (the reference spells them both with and without it).
     Logged: ``w``, ``tension_a``, ``tension_b``, ``power_dissipated``.
     """
 

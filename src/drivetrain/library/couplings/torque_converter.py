@@ -52,18 +52,18 @@ class TorqueConverter(Component):
     and the turbine drives its load forward.
 
     Near R_w = 1: the last table point with R_w < 1 is the locking point L; between it and 1,
-    tau_I = (w_I / K_L)^2 sqrt((1 - R_w) / (1 - R_L)), zero at R_w = 1 (the page's
+    tau_I = (w_I / K_L)^2 sqrt((1 - R_w) / (1 - R_L)), zero at R_w = 1 (the reference's
     continuation).  Above 1 the same continuation runs from 1 up to the first table point U
     with R_w > 1, with (w_ref / K_U)^2 and (R_w - 1)/(R_U - 1), negative (the turbine drives
     the impeller); a table point at exactly 1 gives no K, only its R_t.  Without data above 1
     the continuation of L is mirrored: tau_I = -(w_ref / K_L)^2 sqrt((R_w - 1)/(1 - R_L)) for
-    all R_w > 1 (the page says nothing about this case).  So that the equations stay regular
+    all R_w > 1 (the reference says nothing about this case).  So that the equations stay regular
     where the turbine crosses the impeller speed, sqrt(z) is evaluated as the smooth odd
     function z (1 + d^2)^(1/4) / (z^2 + d^2)^(1/4), d = 1e-4 (exact at z = 1, within
     d^2 / (4 z^2) of sqrt(z), i.e. 1e-6 at z = 0.05; slope 1/sqrt(d) at z = 0).  R_t is
     always the table's, continuation or not.
 
-    Lag (``specify_time_constant_and_initial_torque_ratio``), as the page prints it: the
+    Lag (``specify_time_constant_and_initial_torque_ratio``), as the reference prints it: the
     impeller torque lags its steady value, t_c d(tau_I)/dt + tau_I = tau_I,ss, while the
     turbine torque follows the steady value at once, tau_T = R_t tau_I,ss (so tau_T and tau_I
     are no longer tied to one another).  The initial turbine-to-impeller torque ratio rho_0
@@ -71,14 +71,14 @@ class TorqueConverter(Component):
     is 2, the stall torque ratio of the default table, so that a converter started at stall
     starts in steady state.
 
-    The model is valid for w_I >= 0 only (page's limitation): the run stops with an error
+    The model is valid for w_I >= 0 only (as the reference states): the run stops with an error
     when w_I becomes negative.  The speed ratio's denominator is kept above 1e-9 rad/s and
     capacity factors above 1e-12, so that a table extrapolated through zero cannot divide by
     zero.  The block stores no energy; it dissipates t_I w_I + t_T w_T
     (``power_dissipated``).  Logged: ``speed_ratio``, ``torque_ratio``, ``impeller_torque``
     tau_I, ``turbine_torque`` tau_T, ``w`` = w_T - w_I.
 
-    Names and defaults the page does not print: option values ``k`` / ``k_star`` (K and K*)
+    Names and defaults the reference does not print: option values ``k`` / ``k_star`` (K and K*)
     and ``impeller_speed`` / ``impeller_speed_below_1_turbine_speed_above_1``; the default
     tables (typical single-stage converter, all R_w < 1); with ``k_star`` and no vector given,
     the default K table as K* = 1/K^2.  The capacity factor vector's default unit depends on

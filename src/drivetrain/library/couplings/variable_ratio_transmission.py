@@ -17,18 +17,18 @@ class VariableRatioTransmission(Component):
     phi the compliance's deflection (a state starting where the initial base torque puts it):
 
         d(phi)/dt = s g w_F - w_B
-        t = -k_p phi - k_v d(phi)/dt                  (the torque at the base, the page's tau_B)
+        t = -k_p phi - k_v d(phi)/dt                  (the torque at the base, tau_B)
         t_B = t + mu_B w_B,   t_F = -s g t * e + mu_F w_F
 
     (through variables: what the network applies to the block; without compliance this is
     w_B = s g w_F, t_F = -s g t_B, power conserving).  ``no_losses``: e = 1.  With
     ``constant_efficiency`` the side power flows out of gets the fraction eta of what enters
-    (MODEL_FORMAT.md, "Clarifications": efficiency means P_out = eta P_in, forward and reverse;
+    (model-format.md, "Clarifications": efficiency means P_out = eta P_in, forward and reverse;
     the printed tau_Coul = |tau_F| (1 - eta) is not used literally): forward flow (power
     t * s g w_F > 0 passing from the compliance to the ratio stage) e = eta_r, reverse flow
     e = 1 / eta_r, where eta_r = 1 - (1 - eta) tanh(4 |w_F| / w_th) is the efficiency faded
     to one near standstill by the follower angular velocity threshold (as in Simple Gear).
-    The viscous bearing losses mu_B, mu_F act at each shaft on its own velocity (the page adds
+    The viscous bearing losses mu_B, mu_F act at each shaft on its own velocity (the reference adds
     both to the follower's torque balance; a drag at the base belongs on the base).
 
     The initial input torque at base tau_0 sets the initial deflection, -k_p phi(0) = tau_0
@@ -40,7 +40,7 @@ class VariableRatioTransmission(Component):
     energy (k_v (d phi/dt)^2, the Coulomb and the viscous losses), logged as
     ``power_dissipated``.  Logged: ``phi``, ``t``, ``ratio`` (g).
 
-    The page prints no defaults for the efficiency and the threshold; ours are 0.95 and
+    The reference prints no defaults for the efficiency and the threshold; ours are 0.95 and
     0.001 rad/s, with the rules 0 < eta <= 1 and w_th > 0; k_p > 0 and k_v >= 0.
     """
 

@@ -17,7 +17,7 @@ COEFFICIENTS = {"spark_ignition": (1.0, 1.0, 1.0), "diesel": (0.6526, 1.6948, 1.
 # the table interpolation of the shared table helpers that each option uses
 TABLE_METHOD = {"linear": "linear", "smooth": "cubic"}
 
-# default tables (not on the page): the default spark-ignition curve sampled and rounded
+# default tables (not in the reference): the default spark-ignition curve sampled and rounded
 DEFAULT_SPEEDS = (500.0, 1000.0, 2000.0, 3000.0, 4000.0, 4500.0, 5000.0, 6000.0)
 DEFAULT_TORQUES = (350.0, 373.0, 397.0, 389.0, 350.0, 318.0, 279.0, 177.0)
 DEFAULT_POWERS = (18300.0, 39100.0, 83100.0, 122200.0, 146500.0, 150000.0, 146100.0, 111100.0)
@@ -40,7 +40,7 @@ class GenericEngine(Component):
 
     Engine speed w = w_F - w_B.  The throttle is clipped to [0, 1] (and, with a time constant
     tc, lagged: tc * dT_e/dt = clip(T) - T_e, T_e(0) = initial normalised throttle; only the
-    throttle lags, as the page says).  The torque is
+    throttle lags, as the reference says).  The torque is
 
         t = T_e * tau_max(w) * blend(w),      P = t * w  (the generated power, output P)
 
@@ -50,7 +50,7 @@ class GenericEngine(Component):
     * tabulated torque: tau_max = table(w); tabulated power: tau_max = table(w) / w.  The first
       and last speeds of ``speed_vector`` are the stall and the maximum speed.  ``linear``
       interpolates linearly, ``smooth`` with the shape-preserving cubic (pchip), so positive
-      data stay positive (the page names only Linear; Smooth is our second option).
+      data stay positive (the reference names only Linear; Smooth is our second option).
 
     blend rises smoothly (3 s^2 - 2 s^3, s = (w - w_stall) / speed_threshold clipped to [0, 1])
     from 0 at the stall speed to 1 one speed threshold above it, so no torque is made at or
@@ -61,14 +61,14 @@ class GenericEngine(Component):
     with F) and reacts on B (t_B = t).  The engine supplies t * w; the inertia stores
     J w_F^2 / 2.  Its initial velocity is the engine speed w(0).
 
-    Choices where the page is silent or wrong: the page's root formula
+    Choices where the reference is silent or wrong: the reference's root formula
     w+ = (-p2 + sqrt(p2^2 + 4 p1 p3)) / 2 is not a root of p (it would reject the defaults);
     the positive root of p(w)/w, w+ = (p2 + sqrt(p2^2 + 4 p1 p3)) / (2 p3) (1.618 for spark
     ignition, 1.567 for diesel), limits the maximum speed.  The stall speed must lie below the
     maximum speed (so p(w_stall) >= 0 holds as well).  Table values must be >= 0 everywhere (the
-    page asks for non-negative power at the ends and keeps the power from turning negative), a
-    power table needs a stall speed > 0 (torque = power / speed).  Defaults not on the page:
-    inertia 0.2 kg*m^2, and tables that sample the default spark-ignition curve.  The page's
+    reference asks for non-negative power at the ends and keeps the power from turning negative), a
+    power table needs a stall speed > 0 (torque = power / speed).  Defaults not in the reference:
+    inertia 0.2 kg*m^2, and tables that sample the default spark-ignition curve.  The reference's
     output P is the engine power; it lists no fuel-consumption or speed-control options.
     """
 

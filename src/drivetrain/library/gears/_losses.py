@@ -8,7 +8,7 @@ that wheel, so ``t*u`` is the power entering the gear there.
 
 With losses, power still flows through the mesh, but the side it flows out of receives only the
 fraction eta of it (our reading of the reference: efficiency means P_out = eta * P_in in the
-direction of power flow, forward and reverse; see MODEL_FORMAT.md, "Clarifications").  Power
+direction of power flow, forward and reverse; see model-format.md, "Clarifications").  Power
 enters at wheel 1 (forward flow) when ``c1*lam*u1 > 0``; then the torque on wheel 2 is scaled by
 the forward efficiency, otherwise the torque on wheel 1 by the reverse efficiency.
 

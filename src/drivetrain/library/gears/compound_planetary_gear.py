@@ -33,7 +33,7 @@ class CompoundPlanetaryGear(Component):
     opposite of their sum; the massless planet shaft is in torque balance.  The ideal set gives
     t_R = g_RP g_PS t_S and t_C = -(1 + g_RP g_PS) t_S, which conserves power.  The
     reference's printed torque transfers (g_RP t_P2 + t_R = 0, g_PS t_S + t_P1 = 0) use its own
-    sign convention; here the signs follow from power conservation in ours (MODEL_FORMAT.md,
+    sign convention; here the signs follow from power conservation in ours (model-format.md,
     "Clarifications").
 
     Losses:

@@ -31,7 +31,7 @@ class PlanetaryGear(Component):
     the opposite of their sum, so an ideal mesh conserves power.  The massless planet is in
     torque balance.  Eliminating the planet, the ideal set gives t_R = g t_S and
     t_C = -(1 + g) t_S: the reference prints g t_S + t_R = 0 in its own sign convention; here
-    the signs follow from power conservation in ours (MODEL_FORMAT.md, "Clarifications").
+    the signs follow from power conservation in ours (model-format.md, "Clarifications").
 
     Losses, as in the sub-gear blocks:
 

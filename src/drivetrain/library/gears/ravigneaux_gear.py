@@ -49,7 +49,7 @@ class RavigneauxGear(Component):
     entering through the four ports adds up to zero, so with the carrier held
     t_R = -g_RSS t_SS (SL free) and t_R = g_RSL t_SL (SS free).  The reference prints both
     transfers as g t_sun + t_R = 0; that cannot hold in one sign convention for suns turning in
-    opposite senses, so the signs here follow from power conservation (MODEL_FORMAT.md,
+    opposite senses, so the signs here follow from power conservation (model-format.md,
     "Clarifications").
 
     Losses:

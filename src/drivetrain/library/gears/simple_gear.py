@@ -25,7 +25,7 @@ class SimpleGear(Component):
     Meshing losses (``constant_efficiency``, ``load_dependent_efficiency``) use the shared
     rule of ``gears/_losses.py`` with (wheel 1, wheel 2) = (B, F): the port through which
     power leaves the mesh gets only eta times the power that enters at the other one, in both
-    directions of power flow (MODEL_FORMAT.md, "Clarifications": efficiency means P_out =
+    directions of power flow (model-format.md, "Clarifications": efficiency means P_out =
     eta * P_in, so the printed tau_Coul = |tau_F| (1 - eta) is not used literally).  The flow
     direction is read from the sign of the power entering at B.  The follower angular velocity
     threshold w_th fades the meshing loss out near |w_F| = 0 in both loss options (also a
@@ -52,7 +52,7 @@ class SimpleGear(Component):
     plus mu_B * w_B and mu_F * w_F.  The block stores no energy; it dissipates the total power
     entering it, t_B w_B + t_F w_F, logged as ``power_dissipated``.
 
-    The reference page prints no defaults for the loss parameters; ours are efficiency 0.98,
+    The reference prints no defaults for the loss parameters; ours are efficiency 0.98,
     tau_idle 0.01 N*m, tau_nom 1 N*m, eta_nom 0.95 and w_th 0.001 rad/s.
     """
 

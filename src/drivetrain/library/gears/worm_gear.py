@@ -29,7 +29,7 @@ class WormGear(Component):
 
     With ``constant_efficiency`` the shared mesh rule of ``gears/_losses.py`` applies with
     (wheel 1, wheel 2) = (W, G): when power enters at the worm, the gear receives eta_WG times
-    it; when it enters at the gear, the worm receives eta_GW times it (MODEL_FORMAT.md,
+    it; when it enters at the gear, the worm receives eta_GW times it (model-format.md,
     "Clarifications": P_out = eta * P_in in both directions; the printed tau_fr expressions are
     not used literally).  The direction is read from the sign of the power entering at W.  The
     efficiencies are given (``efficiencies``) or follow from the thread geometry
@@ -49,8 +49,8 @@ class WormGear(Component):
     Viscous losses: the port torques are the mesh torques plus mu_W * w_W and mu_G * w_G.  The
     block dissipates all the power entering it, t_W w_W + t_G w_G (``power_dissipated``).
 
-    Given efficiencies must lie in (0, 1), as the page says (self-locking then comes from the
-    thread geometry); their defaults, 0.74 and 0.64, are not printed on the page.
+    Given efficiencies must lie in (0, 1), as the reference says (self-locking then comes from the
+    thread geometry); their defaults, 0.74 and 0.64, are not given by the reference.
     """
 
     library = "gears"

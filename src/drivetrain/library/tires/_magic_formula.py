@@ -87,7 +87,7 @@ def magic_formula_parameters():
 
 
 def velocity_threshold_parameter(name="velocity_threshold"):
-    """The slip calculation's V_th (the page: must be positive)."""
+    """The slip calculation's V_th (the reference: must be positive)."""
     return Param(name, 0.1, "m/s", "Velocity threshold", rule=rules.positive())
 
 

@@ -52,11 +52,11 @@ class TireMagicFormula(Component):
 
     Names: the Slip Calculation and the Rolling Resistance tabs both have a "Velocity
     threshold"; both get their tab as prefix (``slip_calculation_velocity_threshold``,
-    ``rolling_resistance_velocity_threshold``).  The page names no label for the choice
+    ``rolling_resistance_velocity_threshold``).  The reference names no label for the choice
     between the two resistance models; it is ``resistance_model``, as on the Rolling
-    Resistance page.  The constant rolling resistance coefficient defaults to the 255 the page
-    prints (realistic coefficients are about 0.01).  Rules the page does not print: rolling
-    radius, stiffness, damping and inertia must be positive, as on the other tire pages.
+    Resistance block.  The constant rolling resistance coefficient defaults to the 255 the reference
+    prints (realistic coefficients are about 0.01).  Rules the reference does not print: rolling
+    radius, stiffness, damping and inertia must be positive, as for the other tires.
     """
 
     library = "tires"

@@ -26,8 +26,8 @@ class TireRoadInteractionMagicFormula(Component):
       F_z, E_x = (p_Ex1 + p_Ex2 df + p_Ex3 df^2)(1 - p_Ex4 sgn k_x), K = F_z (p_Kx1 +
       p_Kx2 df) exp(p_Kx3 df), B_x = K / (C_x D_x + eps), S_Hx = p_Hx1 + p_Hx2 df, S_Vx =
       F_z (p_Vx1 + p_Vx2 df), eps = 1e-6 N.  The load increment is df = (F_z - F_z0) / F_z0
-      (Pacejka's normalised load; the page prints a division by F_z, which would leave a
-      force D_x = -p_Dx2 F_z0 at zero load, contradicting the page's own statement that the
+      (Pacejka's normalised load; the reference prints a division by F_z, which would leave a
+      force D_x = -p_Dx2 F_z0 at zero load, contradicting the reference's own statement that the
       force vanishes then).
 
     The road holds the tread back with F_x and the block pushes the hub forward with it:
@@ -36,7 +36,7 @@ class TireRoadInteractionMagicFormula(Component):
     ``normal_force`` (F_z) and the slip ``S``.  The dialog's coefficient-vector labels end in
     their symbol lists (", [p_Dx1 p_Dx2]"); the parameter names drop them, as they drop
     parenthesised symbols.
-    The page prints no rules except for the velocity threshold; loads, peak force and peak
+    The reference prints no rules except for the velocity threshold; loads, peak force and peak
     slip must be positive here too.
     """
 

@@ -16,7 +16,7 @@ class TireSimple(Component):
 
     Energy: stored I Omega^2 / 2 + C u^2 / 2; dissipated b (du/dt)^2 (compliance only, logged
     as ``power_dissipated``).  Logged: ``w`` (Omega), ``v`` (v_H), ``f`` (F), ``u``.
-    The page prints a longitudinal damping default of 100 N/(m/s) (the other tires: 1000).
+    The reference prints a longitudinal damping default of 100 N/(m/s) (the other tires: 1000).
     """
 
     library = "tires"

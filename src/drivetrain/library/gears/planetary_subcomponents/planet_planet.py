@@ -25,7 +25,7 @@ class PlanetPlanet(Component):
     ``constant_efficiency``: the shared mesh rule of ``gears/_losses.py`` with (wheel 1,
     wheel 2) = (Pi, Po) and the carrier-relative velocities: whichever planet power leaves the
     mesh through gets eta (``ordinary_efficiency``) times the power that enters at the other
-    one, in both flow directions (MODEL_FORMAT.md, "Clarifications").  The flow direction is the
+    one, in both flow directions (model-format.md, "Clarifications").  The flow direction is the
     sign of the power lam * u_Pi entering at the inner planet; the loss fades out near
     standstill through 1 - (1 - eta) * tanh(4 |u_Pi| / w_th) with w_th the inner
     planet-carrier velocity threshold.  The carrier always takes t_C = -(t_Pi + t_Po).

@@ -28,7 +28,7 @@ class SunPlanetBevel(SunPlanet):
     ``constant_efficiency``: the shared mesh rule of ``gears/_losses.py`` with (wheel 1,
     wheel 2) = (S, P) and the carrier-relative velocities: whichever of S and P power leaves
     the mesh through gets eta (``ordinary_efficiency``) times the power that enters at the
-    other one, in both flow directions (MODEL_FORMAT.md, "Clarifications").  The flow direction
+    other one, in both flow directions (model-format.md, "Clarifications").  The flow direction
     is the sign of the power lam * u_S entering at the sun; the loss fades out near standstill
     through 1 - (1 - eta) * tanh(4 |u_S| / w_th) with w_th the sun-carrier velocity threshold.
     The carrier always takes t_C = -(t_S + t_P).

@@ -34,7 +34,7 @@ class SunPlanetWormGear(Component):
     ``constant_efficiency``: the shared mesh rule of ``gears/_losses.py`` with (wheel 1,
     wheel 2) = (W, sun relative to the carrier): power entering at the worm reaches the sun
     side (sun and carrier) with eta_WG, power entering from the sun side reaches the worm with
-    eta_GW (MODEL_FORMAT.md, "Clarifications": P_out = eta * P_in).  Power exchanged between
+    eta_GW (model-format.md, "Clarifications": P_out = eta * P_in).  Power exchanged between
     sun and carrier with the worm at rest passes without loss, as in the reference's table.  The
     direction is the sign of lam * w_W, the power entering at the worm; the loss fades out near
     standstill through 1 - (1 - eta) * tanh(4 |u_S| / w_th) with w_th the angular velocity
@@ -45,8 +45,8 @@ class SunPlanetWormGear(Component):
         eta_WG = (cos a - k tan l) / (cos a + k / tan l)
         eta_GW = (cos a - k / tan l) / (cos a + k tan l)
 
-    (the reference page prints tan a in the last denominator; we use tan l as on its Worm Gear
-    page).  eta_GW < 0 (cos a < k / tan l, or a negative gear-worm efficiency) is self-locking:
+    (the reference prints tan a in the last denominator; we use tan l as it does for the Worm
+    Gear).  eta_GW < 0 (cos a < k / tan l, or a negative gear-worm efficiency) is self-locking:
     the sun side cannot drive the worm faster than about the velocity threshold until the worm
     is given the releasing torque.  The carrier always takes t_C = -t_S.
 

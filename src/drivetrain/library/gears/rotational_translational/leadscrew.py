@@ -31,7 +31,7 @@ class Leadscrew(Component):
 
     With ``constant_efficiency`` the shared mesh rule of ``gears/_losses.py`` applies with
     (wheel 1, wheel 2) = (S, N): power entering at the screw reaches the nut scaled by eta_SN,
-    power entering at the nut reaches the screw scaled by eta_NS (MODEL_FORMAT.md,
+    power entering at the nut reaches the screw scaled by eta_NS (model-format.md,
     "Clarifications": P_out = eta * P_in both ways; the printed F_Coul expressions are not used
     literally).  The direction is read from the sign of the power entering at S.  The
     efficiencies are given (``efficiencies``) or follow from the thread (``friction_coefficient_
@@ -42,7 +42,7 @@ class Leadscrew(Component):
         eta_NS = (cos a - k / tan lambda) / (cos a + k tan lambda)
 
     The reference prints tan a where these have tan lambda (in the numerator of eta_SN and the
-    denominator of eta_NS).  We use tan lambda, as the Worm Gear page does for the same thread
+    denominator of eta_NS).  We use tan lambda, as the reference's Worm Gear does for the thread
     relation and as the standard power-screw result has it: only with tan lambda does a square
     thread (a = 0) give the textbook tan(lambda) / tan(lambda + atan k).  Both readings share
     the self-locking point cos a = k / tan lambda.  eta_NS < 0 is a self-locking screw: a force
@@ -51,14 +51,14 @@ class Leadscrew(Component):
     leave eta_SN > 0.  The loss fades out near standstill of the nut: the efficiency applied is
     1 - (1 - eta) * tanh(4 |v_N| / v_th).
 
-    The acme thread half angle may be zero (the reference's square thread), although its page
+    The acme thread half angle may be zero (the reference's square thread), although the reference
     also says it must be greater than zero.
 
     Viscous loss on the screw: t_S gets mu * w_S added.  The block dissipates all the power
     entering it, t_S w_S + f_N v_N (``power_dissipated``).
 
-    Given efficiencies must lie in (0, 1), as the page says; their defaults (0.9, 0.8) and the
-    default linear velocity threshold (0.001 m/s) are not printed on the page.
+    Given efficiencies must lie in (0, 1), as the reference says; their defaults (0.9, 0.8) and the
+    default linear velocity threshold (0.001 m/s) are not given by the reference.
     """
 
     library = "gears/rotational_translational"

@@ -27,7 +27,7 @@ class RackAndPinion(Component):
     With ``constant_efficiency`` the shared mesh rule of ``gears/_losses.py`` applies with
     (wheel 1, wheel 2) = (P, R) and the same efficiency eta in both directions: the side the
     power leaves by receives eta times the power entering at the other side (the reference's
-    reverse loss R_RP |tau_P| (1 - eta) / eta says the same; MODEL_FORMAT.md,
+    reverse loss R_RP |tau_P| (1 - eta) / eta says the same; model-format.md,
     "Clarifications").  The direction is read from the sign of the power entering at P.  Near
     standstill of the rack the loss fades out: the efficiency applied is
     1 - (1 - eta) * tanh(4 |v_R| / v_th).
