@@ -16,7 +16,7 @@ from drivetrain import examples
 
 NAMES = ["sdl_simple_clutch", "sdl_clutch_engage", "sdl_simple_transmission", "sdl_dual_clutch",
          "sdl_hydraulic_clutch", "sdl_manual_transmission", "sdl_vehicle", "sdl_power_window",
-         "sdl_sheet_metal_feeder"]
+         "sdl_sheet_metal_feeder", "sdl_4wd_dynamics"]
 RPM = math.pi / 30.0
 G = 9.81                      # the g of the example files and of the Vehicle Body
 
@@ -310,6 +310,55 @@ def test_vehicle_fixed_step_agrees():
     fixed = load("sdl_vehicle").simulate(stop_time=2, solver="fixed", fixed_step=2e-3)
     assert fixed["body.v"][-1] == pytest.approx(variable["body.v"][-1], rel=5e-3)
     assert fixed["engine.w"][-1] == pytest.approx(variable["engine.w"][-1], rel=5e-3)
+    assert closure(fixed) < 5e-3
+
+
+# ---- sdl_4wd_dynamics -------------------------------------------------------------------------
+def test_4wd_open_differentials_split_speed_and_torque():
+    result = load("sdl_4wd_dynamics").simulate(log="all")
+    # converter at chosen instants, from its tables (the same tables as sdl_vehicle)
+    for t in (0.5, 1.0, 2.0):
+        w_i, w_t = at(result, "engine.w", t), at(result, "turbine.w", t)
+        tau_i = (w_i / np.interp(w_t / w_i, SR, K)) ** 2
+        assert at(result, "converter.impeller_torque", t) == pytest.approx(tau_i, rel=1e-6)
+        assert at(result, "converter.turbine_torque", t) == pytest.approx(
+            np.interp(w_t / w_i, SR, TR) * tau_i, rel=1e-6)
+    assert at(result, "converter.torque_ratio", 0.3) > 1.85       # torque multiplied at launch
+    # gearbox 2.5 and the open center differential (ratio 1): w_D = (w_front + w_rear) / 2
+    front, rear = result["front_shaft.R.w"], result["rear_shaft.R.w"]
+    assert np.allclose(result["turbine.w"], 2.5 * result["gearbox.F.w"], rtol=1e-7, atol=1e-7)
+    assert np.allclose(result["gearbox.F.w"], 0.5 * (front + rear), rtol=1e-7, atol=1e-7)
+    # the axle differentials (final drive 3.6): w_D = 1.8 (w_left + w_right)
+    assert np.allclose(front, 1.8 * (result["front_left.w"] + result["front_right.w"]),
+                       rtol=1e-7, atol=1e-7)
+    assert np.allclose(rear, 1.8 * (result["rear_left.A.w"] + result["rear_right.A.w"]),
+                       rtol=1e-7, atol=1e-7)
+    # an open differential passes equal torques to its two sides: front and rear shafts carry
+    # the same torque, half of what the gearbox delivers; the driving torque is not small
+    assert np.allclose(result["front_shaft.T"], result["rear_shaft.T"], rtol=1e-7, atol=1e-6)
+    assert at(result, "front_shaft.T", 0.6) > 200.0
+    # the body carries its weight on the four wheels (level road), with load transfer to the
+    # rear while accelerating: the pitch balance about the front contact points gives
+    # 2 (a + b) NR = h (F_drag + m dv/dt) + a m g
+    m, a, b, h = 1600.0, 1.3, 1.4, 0.6
+    assert np.allclose(2 * (result["body.NF"] + result["body.NR"]), m * G, rtol=1e-9)
+    dv = np.gradient(result["body.v"], result.time)
+    drag = 0.5 * 0.38 * 1.2 * 2.6 * result["body.v"] ** 2
+    expected_nr = (h * (drag + m * dv) + a * m * G) / (2 * (a + b))
+    middle = (result.time > 1.0) & (result.time < 2.9)
+    assert np.allclose(result["body.NR"][middle], expected_nr[middle], rtol=2e-3)
+    # all four tires drive: Magic Formula slips forward, friction-parameterized tires grip
+    assert at(result, "front_left.S", 1.0) > 0.005
+    assert result["body.v"][-1] > 10.0
+    assert closure(result) < 1e-5
+
+
+def test_4wd_fixed_step_agrees():
+    variable = load("sdl_4wd_dynamics").simulate(stop_time=2)
+    fixed = load("sdl_4wd_dynamics").simulate(stop_time=2, solver="fixed", fixed_step=2e-3)
+    assert fixed["body.v"][-1] == pytest.approx(variable["body.v"][-1], rel=5e-3)
+    assert fixed["engine.w"][-1] == pytest.approx(variable["engine.w"][-1], rel=5e-3)
+    assert np.allclose(fixed["front_shaft.T"], fixed["rear_shaft.T"], rtol=1e-6, atol=1e-6)
     assert closure(fixed) < 5e-3
 
 

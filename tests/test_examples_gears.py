@@ -22,7 +22,7 @@ from drivetrain.modelfile import read_document
 NAMES = ["sdl_simple_gear", "sdl_backlash", "sdl_gearbox_efficiency",
          "sdl_custom_planetary_gear", "sdl_epicyclic_gearbox", "sdl_torsen_differential",
          "sdl_limited_slip_differential", "sdl_variable_gear", "sdl_stepping_mechanism",
-         "sdl_stepping_mechanism_with_detents", "sdl_crcr"]
+         "sdl_stepping_mechanism_with_detents", "sdl_crcr", "sdl_Ravigneaux_4_speed"]
 SOLVERS = ["variable", "fixed"]
 # energy closure: the variable-step solver at the files' tolerances, the fixed-step backward
 # Euler at its default 1 ms step (first order, so a looser bound)
@@ -354,4 +354,67 @@ def test_crcr_ratios_and_shift_lock_times(solver, record_property):
     expected_heat = np.trapezoid(t_direct * (200.0 - speed), grid)
     record_property("shift_heat_J", float(heat))
     assert heat == pytest.approx(expected_heat, rel=0.01)
+    assert r.energy_balance()["relative_closure"] < CLOSURE[solver]
+
+
+# ---- sdl_Ravigneaux_4_speed ---------------------------------------------------------------
+
+def ravigneaux_ratios(g_rss, g_rsl):
+    """Input / output speed of the four gears, from the two Ravigneaux constraints
+    (g_RSS - 1) w_C = g_RSS w_R - w_SS and (g_RSL + 1) w_C = g_RSL w_R + w_SL."""
+    first = g_rss                                            # w_C = 0, input on SS
+    second = g_rss - (g_rss - 1) * g_rsl / (g_rsl + 1)       # w_SL = 0, input on SS
+    third = 1.0                                              # SS and C on the input
+    fourth = g_rsl / (g_rsl + 1)                             # w_SL = 0, input on C
+    return first, second, third, fourth
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_ravigneaux_four_speeds_and_shift_lock_times(solver, record_property):
+    r = run("sdl_Ravigneaux_4_speed", solver)
+    g_rss, g_rsl, w_in, j, c = 3.0, 2.0, 200.0, 2.0, 0.5
+    ratios = ravigneaux_ratios(g_rss, g_rsl)
+    assert ratios == pytest.approx((3.0, 5 / 3, 1.0, 2 / 3))
+    for t, ratio in zip((0.74, 1.49, 2.24, 2.99), ratios):
+        assert at(r, "input.R.w", t) / at(r, "vehicle.w", t) == pytest.approx(ratio, rel=1e-6)
+    # the kinematics of the set hold at every instant: both constraints
+    w_c, w_r, w_ss, w_sl = (r[f"gear.{p}.w"] for p in ("C", "R", "SS", "SL"))
+    assert np.allclose((g_rss - 1) * w_c, g_rss * w_r - w_ss, atol=1e-6)
+    assert np.allclose((g_rsl + 1) * w_c, g_rsl * w_r + w_sl, atol=1e-6)
+
+    # kinetic torque mu_k N r A (P - P_th) of the oncoming element
+    def capacity(surfaces, pressure):
+        return 0.12 * surfaces * 0.1 * 0.005 * (pressure - 100)
+
+    # each shift: 10 ms of coasting (J dw/dt = -c w), then J dw/dt = G T_k - c w until the
+    # output reaches the next gear's speed; G is d w_element / d w_out with the other element held
+    def lock_time(shift, ratio_before, ratio_after, gain, torque):
+        w0 = w_in / ratio_before * math.exp(-c * 0.01 / j)
+        w_inf = gain * torque / c
+        return shift + 0.01 + j / c * math.log((w_inf - w0) / (w_inf - w_in / ratio_after))
+
+    gain_12 = (g_rsl + 1) * g_rss / (g_rss - 1) - g_rsl      # SL against the output, SS held
+    gain_23 = g_rss / (g_rss - 1)                            # C against the output, SS held
+    gain_34 = g_rsl                                          # SL against the output, C held
+    assert (gain_12, gain_23, gain_34) == pytest.approx((2.5, 1.5, 2.0))
+    expected = {
+        "brake_sl": lock_time(0.75, ratios[0], ratios[1], gain_12, capacity(8, 1e6)),
+        "direct": lock_time(1.5, ratios[1], ratios[2], gain_23, capacity(12, 1e6)),
+        "brake_sl 4th": lock_time(2.25, ratios[2], ratios[3], gain_34, capacity(8, 5e5)),
+    }
+    sl_locks = event_times(r, "brake_sl", "-> locked")
+    got = {"brake_sl": sl_locks[0], "direct": event_times(r, "direct", "-> locked")[0],
+           "brake_sl 4th": sl_locks[1]}
+    tol = 1e-4 if solver == "variable" else 2e-3
+    for key, value in expected.items():
+        record_property(f"lock_time_error_{key.replace(' ', '_')}", float(got[key] - value))
+        assert got[key] == pytest.approx(value, abs=tol), key
+    # the off-going elements let go at the shift instants
+    assert event_times(r, "brake_c", "locked ->")[0] == pytest.approx(0.75, abs=1e-6)
+    assert event_times(r, "forward", "locked ->")[0] == pytest.approx(2.25, abs=1e-6)
+    # while it slips the oncoming brake holds the large sun with its kinetic torque
+    assert abs(at(r, "brake_sl.t", 0.8)) == pytest.approx(capacity(8, 1e6), rel=1e-9)
+    # 2nd gear holds: the reaction at SL carries the drag, d w_SL / d w_out = 2.5 times less
+    assert abs(at(r, "brake_sl.t", 1.4)) == pytest.approx(c * w_in / ratios[1] / gain_12,
+                                                          rel=1e-4)
     assert r.energy_balance()["relative_closure"] < CLOSURE[solver]

@@ -2,8 +2,9 @@
 # The carrier is driven at 150 rad/s; it carries stepped planets whose two gear wheels mesh with
 # two rings: ring 1 (60 teeth on a 20-tooth planet step) is held, ring 2 (63 teeth on an
 # 18-tooth step) drives a damped load. Each mesh has an ordinary efficiency of 0.98.
-# Look at: ring2.w = carrier.w * (1 - (60/20)/(63/18)) = carrier.w / 7, and the efficiency
-# (load power / carrier power) of (1 - r1/r2) / (1 - 0.98^2 r1/r2) = 0.81 with r1/r2 = 6/7:
+# Look at: mesh2.R.w (ring 2, the load) = mesh1.C.w (the carrier) * (1 - (60/20)/(63/18))
+# = mesh1.C.w / 7, and the efficiency (load power / carrier power) of
+# (1 - r1/r2) / (1 - 0.98^2 r1/r2) = 0.81 with r1/r2 = 6/7:
 # most of the power circulates inside the gear set, so small mesh losses add up.
 format_version: 2
 name: sdl_epicyclic_gearbox
