@@ -206,7 +206,8 @@ def test_index_lists_every_catalog_block():
         assert path == f"{folder}/{name}.md" and path in pages
         section = index.split(f"\n## {folder}\n", 1)[1].split("\n## ", 1)[0]
         assert f"[{name}]({path})" in section
-    assert set(pages) == {"README.md"} | set(listed.values())
+    diagrams = {path[:-len(".md")] + ".svg" for path in listed.values()}
+    assert set(pages) == {"README.md"} | set(listed.values()) | diagrams
 
 
 def test_index_summaries_and_order(pages):
@@ -431,3 +432,47 @@ def test_the_committed_block_pages_are_up_to_date():
     done = subprocess.run([sys.executable, str(TOOL), "--check"], cwd=ROOT,
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+# ---- port diagrams ---------------------------------------------------------------------------
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+@pytest.mark.parametrize("name", SUBSET)
+def test_port_diagram_shows_every_port_with_its_domain_and_the_page_links_it(pages, name):
+    import xml.etree.ElementTree as ElementTree
+
+    info = cli.describe_block(name)
+    path = f"{catalog.entries()[name][1]}/{name}.svg"
+    root = ElementTree.fromstring(pages[path].split("\n", 1)[1])   # after the marker comment
+    assert pages[path].startswith(gen.MARKER)
+    assert root.tag == f"{SVG}svg" and float(root.get("width")) > 100
+    texts = [element.text for element in root.iter(f"{SVG}text")]
+    assert texts[0] == name
+    # each port: its name followed by its domain, one marker (square or triangle) each
+    labels = list(zip(texts[1::2], texts[2::2]))
+    assert sorted(labels) == sorted((p["name"], p["domain"]) for p in info["ports"])
+    markers = [e for e in root if e.tag in (f"{SVG}rect", f"{SVG}polygon")][1:]  # not the box
+    assert len(markers) == len(info["ports"])
+    assert f"![The ports of {name}]({name}.svg)" in page_of(pages, name)
+
+
+def test_port_diagram_sides_and_markers():
+    spec = importlib.util.spec_from_file_location("port_diagram", ROOT / "tools" / "port_diagram.py")
+    diagram = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(diagram)
+    ports = [{"name": "A", "domain": "rotational"}, {"name": "H", "domain": "translational"},
+             {"name": "N", "domain": "signal in"}, {"name": "S", "domain": "signal out"}]
+    left, right = diagram.sides(ports)
+    assert [p["name"] for p in left] == ["A", "N"] and [p["name"] for p in right] == ["H", "S"]
+    text = diagram.svg("Tire<&>", ports)
+    assert "Tire&lt;&amp;&gt;" in text and text.count("<polygon") == 2 and text.count("<rect") == 3
+    # an input triangle on the left points right (into the box), an output on the right too
+    for points in re.findall(r'points="([^"]+)"', text):
+        (x_back, _), (x_tip, _), _ = (tuple(map(float, p.split(","))) for p in points.split())
+        assert x_tip > x_back
+
+
+def test_the_committed_port_diagrams_exist_for_every_block():
+    for name, (_, folder) in catalog.entries().items():
+        assert (ROOT / "docs" / "blocks" / folder / f"{name}.svg").is_file(), name

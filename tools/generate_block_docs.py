@@ -7,7 +7,8 @@
 
 One page per block type of the catalog, ``<out>/<library folder>/<TypeName>.md``: the ports,
 the parameters (name, dialog label, default, unit, rule, options and when they are shown), the
-variables the block logs, and the class docstring (its equations) as the description; plus
+variables the block logs, and the class docstring (its equations) as the description; next to
+it ``<TypeName>.svg``, its port diagram (``tools/port_diagram.py``), which the page shows; plus
 ``<out>/README.md``, an index by library folder with each block's summary.  Ports, parameters,
 variables and the summary are exactly what ``drivetrain describe TYPE`` reports (both come from
 ``drivetrain.cli.describe_block``), so the pages and the command never disagree; only the full
@@ -39,6 +40,10 @@ PROG = "generate_block_docs"
 
 if str(ROOT / "src") not in sys.path:  # document this tree's blocks even without an install
     sys.path.insert(0, str(ROOT / "src"))
+if str(ROOT / "tools") not in sys.path:  # the sibling module, also when loaded by file path
+    sys.path.insert(0, str(ROOT / "tools"))
+
+import port_diagram  # noqa: E402
 
 
 # ---- metadata -------------------------------------------------------------------------------
@@ -85,6 +90,8 @@ def _one_line(text):
 def generate(types=None):
     """Return ``(pages, errors)``: {relative posix path: text} and one message per bad block.
 
+    The pages are the block pages, their port diagrams and the index.
+
     ``types`` defaults to every block of the catalog.  The index lists the blocks that have a
     page; a block with an error has none (the caller must not write an incomplete set).
     """
@@ -103,6 +110,7 @@ def generate(types=None):
             continue
         try:
             pages[page_path(info)] = block_page(info)
+            pages[diagram_path(info)] = port_diagram.svg(name, info["ports"], MARKER)
         except Exception as problem:  # unexpected metadata (or a bug here): still no traceback
             if os.environ.get("DRIVETRAIN_DEBUG"):
                 raise
@@ -119,6 +127,10 @@ def page_path(info):
     return posixpath.join(folder, f"{info['type']}.md") if folder else f"{info['type']}.md"
 
 
+def diagram_path(info):
+    return page_path(info)[:-len(".md")] + ".svg"
+
+
 # ---- pages ----------------------------------------------------------------------------------
 def block_page(info):
     name, path = info["type"], page_path(info)
@@ -130,6 +142,8 @@ def block_page(info):
 
     out += ["## Ports", ""]
     if info["ports"]:
+        diagram = posixpath.basename(diagram_path(info))
+        out += [f"![The ports of {name}]({diagram})", ""]
         out += [_row(["Port", "Domain", "Variables / unit", "Description"]), _rule(4)]
         for port in info["ports"]:
             out.append(_row([code(port["name"]), port.get("domain", ""), _port_detail(port),
@@ -441,11 +455,12 @@ def docstring_markdown(text):
 
 # ---- comparing and writing ------------------------------------------------------------------
 def on_disk(out):
-    """{relative posix path: text} of the generated pages (those with the marker) under out."""
+    """{relative posix path: text} of the generated pages and diagrams (those with the marker)
+    under out."""
     found = {}
     if not out.is_dir():
         return found
-    for path in sorted(out.rglob("*.md")):
+    for path in sorted([*out.rglob("*.md"), *out.rglob("*.svg")]):
         try:
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError):
