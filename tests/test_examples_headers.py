@@ -5,48 +5,38 @@ in it must be a logged variable of the example (``log: all``), or, with ``*``, m
 one.  Names of files (``First.csv``) and abbreviations (``e.g.``) are not variable names.
 """
 
-import fnmatch
-import re
+import subprocess
+import sys
 
 import pytest
 
 import drivetrain as dt
 from drivetrain import examples
 
-DOTTED = re.compile(r"(?<![\w.])([A-Za-z_][A-Za-z0-9_*]*(?:\.[A-Za-z_*][A-Za-z0-9_*]*)+)")
-NOT_VARIABLES = {"e.g", "i.e"}
-FILE_SUFFIXES = (".csv", ".yaml", ".json")
-
-
-def header(name):
-    """The example's leading comment lines, without the ``#``."""
-    lines = []
-    for line in examples.path(name).read_text(encoding="utf-8").splitlines():
-        if not line.startswith("#"):
-            break
-        lines.append(line[1:])
-    return " ".join(lines)
-
-
-def named_variables(text):
-    return sorted({token for token in DOTTED.findall(text)
-                   if token not in NOT_VARIABLES and not token.endswith(FILE_SUFFIXES)})
-
 
 def test_the_name_finder_reads_variables_patterns_and_skips_files():
     text = ("Look at: mesh2.R.w = mesh1.C.w / 7, sync.* and brake_*.mode (e.g. a fan; "
             "reference First.csv), the ratio 0.98 and r1/r2.")
-    assert named_variables(text) == ["brake_*.mode", "mesh1.C.w", "mesh2.R.w", "sync.*"]
+    assert examples.named_variables(text) == ["mesh2.R.w", "mesh1.C.w", "sync.*",
+                                                "brake_*.mode"]
+
+
+def test_a_pattern_matches_within_a_part_and_a_last_star_matches_the_rest():
+    names = ["detent_0.f", "detent_0.R.f", "sync.cone_b.mode", "sync.x", "syncx.y", "J1.w"]
+    assert examples.matching("detent_*.f", names) == ["detent_0.f"]
+    assert examples.matching("sync.*", names) == ["sync.cone_b.mode", "sync.x"]
+    assert examples.matching("J1.w", names) == ["J1.w"]
+    assert examples.matching("J1.v", names) == []
 
 
 @pytest.mark.parametrize("name", examples.names())
 def test_every_variable_a_header_names_exists(name):
-    names = named_variables(header(name))
+    names = examples.header_variables(name)
     if not names:
         pytest.skip("the header names no variable")
     # a few output rows are enough: the logged names do not depend on the stop time
     result = dt.load(examples.path(name)).simulate(stop_time=1e-3, log="all")
-    missing = [n for n in names if not fnmatch.filter(result.names, n)]
+    missing = [n for n in names if not examples.matching(n, result.names)]
     assert missing == [], f"{name}: the header names {missing}, which the result does not have"
 
 
@@ -63,9 +53,6 @@ SEED_EXAMPLES = [
 
 
 def test_all_22_examples_of_the_reference_are_listed_by_the_command_line():
-    import subprocess
-    import sys
-
     done = subprocess.run([sys.executable, "-m", "drivetrain.cli", "examples", "--list"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr

@@ -11,8 +11,13 @@ not available, and ``missing_blocks(name)`` names what it needs.
 
 import difflib
 import pathlib
+import re
 
 HERE = pathlib.Path(__file__).resolve().parent
+# a dotted name in a header: ``mesh2.R.w``, ``clutch.mode``, a pattern ``sync.*``
+_DOTTED = re.compile(r"(?<![\w.])([A-Za-z_][A-Za-z0-9_*]*(?:\.[A-Za-z_*][A-Za-z0-9_*]*)+)")
+_NOT_VARIABLES = {"e.g", "i.e"}
+_FILE_SUFFIXES = (".csv", ".yaml", ".json")
 
 DESCRIPTIONS = {
     "Oscillator": "two translational masses on springs driven at resonance by sine forces, "
@@ -80,3 +85,38 @@ def missing_blocks(name):
     from ..library import catalog
 
     return sorted(block_types(name) - set(catalog.entries()))
+
+
+def header(name):
+    """The example's leading comment block as text (without the ``#``), one line per line."""
+    lines = []
+    for line in path(name).read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line[1:].strip())
+    return "\n".join(lines)
+
+
+def named_variables(text):
+    """The variable names and patterns (``sync.*``) a text names, each once, in the order it
+    names them; file names and abbreviations (``First.csv``, ``e.g.``) are not variables."""
+    return list(dict.fromkeys(token for token in _DOTTED.findall(text)
+                              if token not in _NOT_VARIABLES
+                              and not token.endswith(_FILE_SUFFIXES)))
+
+
+def header_variables(name):
+    """The variables (and patterns) the example's header says to look at."""
+    return named_variables(header(name))
+
+
+def matching(pattern, names):
+    """The names a header's pattern stands for, in their order: ``*`` matches within one part
+    of a dotted name (``detent_*.f``), a last part ``*`` any rest (``sync.*``); a name without
+    ``*`` matches itself."""
+    parts = pattern.split(".")
+    expression = r"\.".join(".+" if part == "*" and index == len(parts) - 1
+                             else re.escape(part).replace(r"\*", "[^.]*")
+                             for index, part in enumerate(parts))
+    compiled = re.compile(expression + r"\Z")
+    return [name for name in names if compiled.match(name)]

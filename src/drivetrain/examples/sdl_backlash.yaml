@@ -5,6 +5,7 @@
 # +/-0.5 deg), the load standing still until the follower has crossed the gap (first contact at
 # t = acos(1 - 2*pi*f*g*b/A)/(2*pi*f) = 16.7 ms), the contact torque backlash.t, and the knocks
 # (contact events) each time the motion reverses.
+# Variables: gear.F.w, load.w, backlash.phi, backlash.t.
 format_version: 2
 name: sdl_backlash
 blocks:

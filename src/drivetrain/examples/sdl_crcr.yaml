@@ -12,6 +12,7 @@
 # phase of the oncoming element (brake_*.mode, direct.M), which alone accelerates the vehicle
 # (J dw/dt = G * 480 N*m - 0.5 w with G = 2.4 for brake_2, 1 for the direct clutch) until it
 # locks at 1.107 s and 2.416 s; power_dissipated is the heat of each shift.
+# Variables: vehicle.w (the output), set1.S.w (the input), brake_1.mode, brake_2.mode, direct.M.
 format_version: 2
 name: sdl_crcr
 blocks:

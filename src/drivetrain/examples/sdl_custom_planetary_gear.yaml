@@ -4,8 +4,9 @@
 # "custom" builds the same set from its sub-gears: Sun-Planet (30/20 teeth) and Ring-Planet
 # (80/30 teeth) joined at the planet and the carrier. Both meshes lose a little (ordinary
 # efficiencies 0.97 sun-planet, 0.99 ring-planet). Look at: the two drives giving the same
-# speeds and torques, the sun turning 1 + 80/20 = 5 times faster than the carrier, and the
-# efficiency carrier power / sun power = (1 + 4*0.97*0.99)/5 = 0.968 once running.
+# speeds and torques (ref_sun.w = custom_sun.w, ref_load.w = custom_load.w), the sun turning
+# 1 + 80/20 = 5 times faster than the carrier, and the efficiency carrier power / sun power
+# = (1 + 4*0.97*0.99)/5 = 0.968 once running.
 format_version: 2
 name: sdl_custom_planetary_gear
 blocks:

@@ -6,6 +6,7 @@
 # while the motor accelerates or holds the flywheel, and again 0.9 while the decelerating
 # flywheel drives the motor back (power flows from F to B, p_in and p_out negative);
 # gear.power_dissipated = |p_in - p_out|.
+# Variables: efficiency.out, p_in.out, p_out.out, gear.B.w, gear.power_dissipated.
 format_version: 2
 name: sdl_gearbox_efficiency
 blocks:

@@ -9,6 +9,7 @@
 # Look at: open, the torques are equal and wheel 1 spins at 181.8 rad/s (carrier 100 rad/s);
 # with the clutch slipping, the slow wheel gets 2 * 300 N*m more torque than the fast one and
 # wheel 1 turns at 127.3 rad/s; at 30 bar the clutch locks and both wheels turn at 100 rad/s.
+# Variables: wheel1.w, wheel2.w, road1.t, road2.t, clutch.t, clutch.mode.
 format_version: 2
 name: sdl_limited_slip_differential
 blocks:

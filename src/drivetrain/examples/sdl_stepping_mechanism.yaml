@@ -9,6 +9,7 @@
 # (The arm is compliant, as a real linkage is. With the speed source directly on the drive
 # clutch both one-way locks fix the same motion at the reversals; drivetrain then lets go the
 # one whose slip is driven in its free direction, so that variant ratchets the same way.)
+# Variables: screw.w, load.x (the steps), drive.mode, hold.mode.
 format_version: 2
 name: sdl_stepping_mechanism
 blocks:

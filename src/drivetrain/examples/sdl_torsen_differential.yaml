@@ -6,9 +6,10 @@
 # Gear, counter-rotating; the worm port speeds are spins in the carrier), which gives the
 # open-differential kinematics w_C = (w_S1 + w_S2)/2.
 # Wheel 1 has little grip (road drag 1 N*m/(rad/s)), wheel 2 much more (10 N*m/(rad/s)).
-# Look at: the torque bias ratio T2/T1 = 1/(0.7*0.5) = 2.857 while the wheels turn at
-# different speeds; an open differential would share the torque 1:1 and let wheel 1 spin at
-# 1.82 times the carrier speed instead of 2/(1 + 2.857/10) = 1.556 times.
+# Look at: the torque bias ratio T2/T1 = road2.t/road1.t = 1/(0.7*0.5) = 2.857 while the
+# wheels (wheel1.w, wheel2.w; the carrier crown.F.w) turn at different speeds; an open
+# differential would share the torque 1:1 and let wheel 1 spin at 1.82 times the carrier speed
+# instead of 2/(1 + 2.857/10) = 1.556 times.
 format_version: 2
 name: sdl_torsen_differential
 blocks:

@@ -5,6 +5,7 @@
 # until 1.2 s and ramps to 1 by 1.5 s. Look at: vrt.ratio, the follower turning at
 # w_B / ratio, and the steady speeds w_B = T / (c_e + c_L / g^2): 165.1 rad/s (load 55.0) at
 # g = 3, 19.8 rad/s at g = 1; vrt.t is the torque in the compliance at the base.
+# Variables: engine.w (w_B), load.w, vrt.ratio, vrt.t.
 format_version: 2
 name: sdl_variable_gear
 blocks:
