@@ -8,8 +8,8 @@
 For each example (``drivetrain.examples.names()``) the gallery shows its header comment (what
 it shows), the variables its header says to look at, and ``<name>.png``, a plot of those
 variables over the example's own simulation.  ``manifest.json`` records, per example, the
-SHA-256 of the model file the plot was made from and the variables plotted, and the SHA-256 of
-this script; the page ``README.md`` is built from the headers and the manifest alone.  So
+SHA-256 of the model file the plot was made from and the variables plotted, and the style of
+the plots (``PLOT_STYLE``); the page ``README.md`` is built from the headers and the manifest alone.  So
 ``--check`` can tell without simulating whether a model file changed since its plot was made,
 an example has no plot or an extra one is left, or the page is not the one the manifest gives.
 
@@ -30,6 +30,7 @@ MANIFEST = "manifest.json"
 PROG = "generate_gallery"
 MAX_VARIABLES = 10         # plotted per example, in the order the header names them
 MAX_PER_PATTERN = 3        # of the variables a pattern such as ``sync.*`` matches
+PLOT_STYLE = 1             # raise it when the plots change: --check then asks for new ones
 
 if str(ROOT / "src") not in sys.path:  # this tree's examples even without an install
     sys.path.insert(0, str(ROOT / "src"))
@@ -90,7 +91,9 @@ def page(manifest):
     lines.append("")
     for name, entry in manifest["examples"].items():
         text = examples.header(name).splitlines()
-        body = " ".join(line for line in text[1:] if line)
+        if text and text[0] == examples.description(name):    # the title, shown in bold
+            text = text[1:]
+        body = " ".join(line for line in text if line)
         variables = entry["variables"]
         lines += [f"## {name}", "", f"**{examples.description(name)}**", ""]
         if body:
@@ -112,8 +115,9 @@ def problems(out):
         manifest = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
     except (OSError, ValueError) as problem:
         return [f"{out / MANIFEST}: cannot be read ({problem}); regenerate the gallery"]
-    if manifest.get("generator") != sha256(__file__):
-        found.append("tools/generate_gallery.py changed since the gallery was made")
+    if manifest.get("plot_style") != PLOT_STYLE:
+        found.append(f"the plots were made in style {manifest.get('plot_style')}, "
+                     f"this script makes style {PLOT_STYLE}")
     entries = manifest.get("examples", {})
     for name in examples.names():
         entry = entries.get(name)
@@ -165,7 +169,7 @@ def generate(out, names=None):
     for path in out.glob("*.png"):
         if path.stem not in entries:
             path.unlink()
-    manifest = {"generator": sha256(__file__), "examples": entries}
+    manifest = {"plot_style": PLOT_STYLE, "examples": entries}
     (out / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=False) + "\n",
                                 encoding="utf-8")
     (out / PAGE).write_text(page(manifest), encoding="utf-8")
