@@ -27,7 +27,8 @@ CODE_PAGES = [page for page in PAGES if runnable(page)]
 def test_the_pages_with_code_include_the_readme_the_guide_and_the_tutorial():
     names = {page.relative_to(ROOT).as_posix() for page in CODE_PAGES}
     assert {"README.md", "docs/guide/getting-started.md", "docs/guide/model-format.md",
-            "docs/guide/initial-conditions.md", "docs/guide/update.md"} <= names
+            "docs/guide/initial-conditions.md", "docs/guide/update.md",
+            "docs/guide/vehicle-tutorial.md"} <= names
 
 
 @pytest.mark.parametrize("page", CODE_PAGES, ids=lambda p: p.relative_to(ROOT).as_posix())

@@ -100,8 +100,8 @@ def shell_commands(block, page="page"):
 
 def run_page(path, folder):
     """Run the page's code in ``folder``; returns the number of blocks run."""
-    path = pathlib.Path(path)
-    page = path.as_posix()
+    path = pathlib.Path(path).resolve()
+    page = path.name
     folder = pathlib.Path(folder).resolve()
     namespace = {"__name__": "__doc_page__"}
     count = 0
