@@ -595,3 +595,146 @@ def test_a_value_the_second_generation_block_refuses_is_reported_before_writing(
     assert err[0].startswith(f"{new} (converted from {old}): ")
     assert "maximum_power" in err[0] and "greater than zero" in err[0] and "-5 kW" in err[0]
     assert not new.exists()
+
+
+# ---- Transmission Templates ----------------------------------------------------------------
+def crcr_model(selected, **gearbox):
+    """A first-generation model: 100 N*m on the input of a ThreeSpeedCRCR template, a 2 kg*m^2
+    vehicle inertia on its output, one of its three elements applied (normalised pressure 1)."""
+    blocks = {"drive": {"type": "Constant", "value": 100}, "engine": {"type": "TorqueActuator"},
+              "gearbox": {"type": "TransmissionTemplates.ThreeSpeedCRCR", **gearbox},
+              "vehicle": {"type": "Inertia", "inertia": 2}}
+    connections = [["drive.out", "engine.S"], ["engine.F", "gearbox.B"],
+                   ["gearbox.F", "vehicle.I"]]
+    for element in ("first", "second", "third"):
+        blocks[element] = {"type": "Constant", "value": 1 if element == selected else 0}
+        connections.append([f"{element}.out", f"gearbox.{element}"])
+    return v1(blocks, connections, simulation={"stop_time": 1})
+
+
+def test_transmission_templates_are_a_library_the_conversion_knows():
+    out, warnings = convert(crcr_model("first"))
+    assert warnings == []
+    assert out["blocks"]["gearbox"] == {"type": "TransmissionTemplates_ThreeSpeedCRCR"}
+    sub = out["subsystems"]["TransmissionTemplates_ThreeSpeedCRCR"]
+    types = {name: body["type"] for name, body in sub["blocks"].items()}
+    # unmasked: the template's own blocks, each replaced by its second-generation counterpart
+    assert types["set1"] == types["set2"] == "PlanetaryGear"
+    assert types["brake_1"] == types["brake_2"] == types["direct"] == "DiskFrictionClutch"
+    assert types["housing"] == "MechanicalRotationalReference"
+    assert set(sub["ports"]) == {"B", "F", "first", "second", "third"}
+    # the normalised pressures reach the clutches through the Fmax/A gains inside
+    assert sub["ports"]["second"] == "brake_2_P_signal.in"
+    assert sub["blocks"]["brake_2_P_signal"] == {"type": "Gain", "gain": 4e6, "unit": "Pa"}
+
+
+@pytest.mark.parametrize("solver", ["variable", "fixed"])
+@pytest.mark.parametrize("selected, ratio", [("first", 3.5), ("second", 1 + 2.5 - 2.5 ** 2 / 3.5),
+                                             ("third", 1.0)])
+def test_converted_template_shifts_to_the_ratio_of_the_applied_element(tmp_path, solver,
+                                                                       selected, ratio):
+    out, _ = convert(crcr_model(selected))
+    result = load_v2(tmp_path, out).simulate(solver=solver, log="all")
+    w_in, w_out = result["gearbox.input.w"], result["vehicle.w"]
+    assert w_in[-1] / w_out[-1] == pytest.approx(ratio, rel=1e-9)
+    if selected == "first":
+        # rigid in first gear: 100 N*m t / J_eff, J_eff referred to the input (ring 1 and
+        # carrier 2 held, sun 2 at -2.5 times the output): 0.01 + 2.02/3.5^2 + 0.005 (2.5/3.5)^2
+        j_eff = 0.01 + 2.02 / 3.5 ** 2 + 0.005 * (2.5 / 3.5) ** 2
+        assert w_in[-1] == pytest.approx(100 / j_eff, rel=1e-6)
+    assert result.energy_balance()["relative_closure"] < (1e-6 if solver == "variable" else 2e-3)
+
+
+def test_a_template_block_sets_inner_parameters_in_a_subsystem_of_its_own(tmp_path):
+    out, _ = convert(crcr_model("first", **{"set1.ring_to_sun_teeth_ratio": 3}))
+    assert out["blocks"]["gearbox"] == {"type": "TransmissionTemplates_ThreeSpeedCRCR_gearbox"}
+    sub = out["subsystems"]["TransmissionTemplates_ThreeSpeedCRCR_gearbox"]
+    assert sub["blocks"]["set1"]["ring_to_sun_teeth_ratio"] == 3
+    result = load_v2(tmp_path, out).simulate(log="all")
+    assert result["gearbox.input.w"][-1] / result["vehicle.w"][-1] == pytest.approx(4.0)
+
+
+@pytest.mark.parametrize("gearbox, parts", [
+    ({"type": "TransmissionTemplates.ThreeSpeedCRRC"},
+     ["no template 'ThreeSpeedCRRC'", "ThreeSpeedCRCR", "TwoSpeedPlanetary"]),
+    ({"type": "TransmissionTemplates.ThreeSpeedCRCR", "set9.ring_to_sun_teeth_ratio": 3},
+     ["'set9.ring_to_sun_teeth_ratio'", "inner blocks: input, output", "set1"]),
+    ({"type": "TransmissionTemplates.ThreeSpeedCRCR", "brake_1.peak_normal_force": "4 kg"},
+     ["block 'gearbox'", "brake_1", "peak_normal_force"]),
+])
+def test_template_problems_name_the_block_and_what_is_valid(gearbox, parts):
+    data = crcr_model("first")
+    data["blocks"]["gearbox"] = gearbox
+    with pytest.raises(update.UpdateError) as caught:
+        convert(data)
+    text = "\n".join(caught.value.problems)
+    for part in parts:
+        assert part in text, text
+
+
+def test_two_speed_template_low_and_high(tmp_path):
+    blocks = {"drive": {"type": "Constant", "value": 20}, "engine": {"type": "TorqueActuator"},
+              "box": {"type": "TransmissionTemplates.TwoSpeedPlanetary"},
+              "load": {"type": "Inertia", "inertia": 1},
+              "low": {"type": "Constant", "value": 1}, "high": {"type": "Constant", "value": 0}}
+    connections = [["drive.out", "engine.S"], ["engine.F", "box.B"], ["box.F", "load.I"],
+                   ["low.out", "box.low"], ["high.out", "box.high"]]
+    model = load_v2(tmp_path, convert(v1(blocks, connections,
+                                         simulation={"stop_time": 0.5}))[0])
+    result = model.simulate(log="all")
+    assert result["box.input.w"][-1] / result["load.w"][-1] == pytest.approx(1.5, rel=1e-9)
+    model.set("low.value", 0)
+    model.set("high.value", 1)
+    result = model.simulate(log="all")
+    assert result["box.input.w"][-1] / result["load.w"][-1] == pytest.approx(1.0, rel=1e-9)
+
+
+# ---- how the file is written -------------------------------------------------------------------
+def test_a_new_file_gets_the_mode_of_the_umask_and_an_existing_one_keeps_its_mode(tmp_path):
+    import os
+    import stat
+
+    new = tmp_path / "new.yaml"
+    old_umask = os.umask(0o027)
+    try:
+        assert run_cli("update", EXAMPLES / "drive_clutch.yaml", "-o", new)[0] == 0
+    finally:
+        os.umask(old_umask)
+    assert stat.S_IMODE(new.stat().st_mode) == 0o640
+    new.chmod(0o604)
+    assert run_cli("update", EXAMPLES / "drive_clutch.yaml", "-o", new)[0] == 0
+    assert stat.S_IMODE(new.stat().st_mode) == 0o604
+
+
+def test_writing_through_a_symlink_keeps_the_link_and_writes_its_target(tmp_path):
+    target = tmp_path / "models" / "clutch_v2.yaml"
+    target.parent.mkdir()
+    target.write_text("old\n", encoding="utf-8")
+    link = tmp_path / "link.yaml"
+    link.symlink_to(target)
+    code, _, err = run_cli("update", EXAMPLES / "drive_clutch.yaml", "-o", link)
+    assert (code, err) == (0, [])
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    assert target.read_text(encoding="utf-8").startswith("# Converted by 'drivetrain update'")
+    assert not list(tmp_path.rglob(".*.tmp"))
+
+
+def test_an_output_that_links_to_the_input_is_refused(tmp_path):
+    source = tmp_path / "drive_clutch.yaml"
+    source.write_text((EXAMPLES / "drive_clutch.yaml").read_text(encoding="utf-8"))
+    link = tmp_path / "out.yaml"
+    link.symlink_to(source)
+    code, _, err = run_cli("update", source, "-o", link)
+    assert code == 1 and len(err) == 1 and "never overwrites its sources" in err[0]
+    assert source.read_text(encoding="utf-8").startswith("# First") or \
+        "format_version: 1" in source.read_text(encoding="utf-8")
+
+
+def test_a_template_value_the_gear_refuses_is_reported_before_writing(tmp_path):
+    data = crcr_model("first", **{"set1.ring_to_sun_teeth_ratio": 0.5})
+    old, new = tmp_path / "old.yaml", tmp_path / "new.yaml"
+    old.write_text(yaml.safe_dump(data), encoding="utf-8")
+    code, _, err = run_cli("update", old, "-o", new)
+    assert code == 1 and not new.exists()
+    text = "\n".join(err)
+    assert "set1" in text and "ring_to_sun_teeth_ratio" in text and "0.5" in text

@@ -12,6 +12,11 @@ Driveline Environment becomes the ``simulation:`` section, the Initial Condition
 velocity of the inertias on its node, the Rotational Coupling merges its two nodes, the Shared
 Environment disappears and the Variable Ratio Gear has no equivalent (an error).
 
+The first-generation Transmission Templates are a library this module knows
+(``examples/first_generation/TransmissionTemplates.yaml``, first-generation blocks): a block
+``type: TransmissionTemplates.NAME`` becomes a subsystem of second-generation blocks without
+``--library``, with the inner parameters the block sets as ``<inner block>.<parameter>``.
+
 Pure functions: ``convert_model(data, ...)`` and ``convert_library(data, ...)`` take and return
 plain data and a list of warnings; ``update_file`` reads, converts, validates (the result is read
 by the normal model-file reader before it is written) and writes the new file atomically.
@@ -28,6 +33,9 @@ import tempfile
 from .errors import ModelError
 
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+TEMPLATES = "TransmissionTemplates"
+TEMPLATES_FILE = pathlib.Path(__file__).resolve().parent / "examples" / "first_generation" / \
+    f"{TEMPLATES}.yaml"
 
 # v2 physical-signal blocks: the first-generation file uses them for its (Simulink) signals,
 # unchanged.
@@ -526,6 +534,10 @@ class _Network:
             self.settings.setdefault(setting, value)
 
     def subsystem_use(self, name, type_name, values, key):
+        library, _, sub = type_name.partition(".")
+        if library == TEMPLATES and library not in self.ctx.libraries:
+            self.template_use(name, sub, values, key)
+            return
         if values:
             self.fail(key, f"block {name!r}: a library or subsystem block takes no parameters; "
                            f"got {', '.join(map(repr, values))}")
@@ -552,6 +564,36 @@ class _Network:
             ports = self.local[type_name]
         self.kinds[name] = "sub"
         self.sub_ports[name] = set(ports)
+        self.blocks[name] = {"type": new_type}
+
+    def template_use(self, name, template, values, key):
+        """A Transmission Template: its first-generation subsystem, with the inner parameters
+        the block sets, converted into a model subsystem of its own."""
+        templates = _template_library()
+        if template not in templates:
+            self.fail(key, f"block {name!r}: {TEMPLATES} has no template {template!r}"
+                           f"{_close(template, templates)}; templates: {', '.join(templates)}")
+            return
+        body = dict(templates[template])
+        body["blocks"] = {b: dict(v) for b, v in body["blocks"].items()}
+        for setting, value in values.items():
+            inner, _, parameter = str(setting).partition(".")
+            if inner not in body["blocks"] or not parameter:
+                self.fail(key + (setting,), f"block {name!r}: {setting!r} is not "
+                          f"'<inner block>.<parameter>' of template {template!r}; inner blocks: "
+                          f"{', '.join(body['blocks'])}")
+                return
+            body["blocks"][inner][parameter] = value
+        new_type = f"{TEMPLATES}_{template}" + (f"_{name}" if values else "")
+        ctx = _Context(f"{self.ctx.source}: block {name!r} ({TEMPLATES}.{template})")
+        converted, _ = _network(ctx, (), body, {})
+        self.ctx.problems.extend(ctx.problems)
+        self.ctx.warnings.extend(ctx.warnings)
+        if ctx.problems:
+            return
+        self.ctx.used[new_type] = converted
+        self.kinds[name] = "sub"
+        self.sub_ports[name] = set(converted.get("ports") or {})
         self.blocks[name] = {"type": new_type}
 
     # -- connections --
@@ -770,6 +812,13 @@ def _copy_library_subsystem(ctx, library, sub):
 
 
 # ---- whole files ----------------------------------------------------------------------------
+def _template_library():
+    """The Transmission Templates' first-generation subsystems, by name."""
+    from .modelfile import read_document
+
+    return read_document(TEMPLATES_FILE)["subsystems"]
+
+
 def _network(ctx, section, body, local, inside=""):
     net = _Network(ctx, section, body.get("blocks"), body.get("connections"), body.get("ports"),
                    local, inside)
@@ -982,6 +1031,10 @@ def update_file(old, out, library_pairs=()):
     from .modelfile import _parse_yaml, _Reader, read_document
 
     old, out = str(old), str(out)
+    sources = [old] + [path for pair in library_pairs for path in pair]
+    if any(os.path.realpath(out) == os.path.realpath(path) for path in sources):
+        raise ModelError(f"{out!r} is (or links to) an input file; the conversion never "
+                         "overwrites its sources")
     data = read_document(old)
     lines = _Lines(old) if not old.lower().endswith(".json") else None
     libraries = {}
@@ -1008,20 +1061,32 @@ def update_file(old, out, library_pairs=()):
 
 
 def write_atomically(path, text):
-    path = pathlib.Path(path)
-    folder = path.parent if str(path.parent) else pathlib.Path(".")
+    """Write ``text`` to ``path`` in one step (a temporary file renamed over it), as an ordinary
+    write would leave it: an existing file keeps its mode, a new one gets the mode the umask
+    gives (0666 less the umask), and through a symbolic link the link stays and its target is
+    written."""
+    shown = str(path)
+    path = pathlib.Path(os.path.realpath(path))
+    folder = path.parent
+    try:
+        mode = path.stat().st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
     try:
         handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.",
                                              suffix=".tmp")
     except OSError as problem:
-        raise ModelError(f"cannot write {str(path)!r}: {problem.strerror or problem}") from None
+        raise ModelError(f"cannot write {shown!r}: {problem.strerror or problem}") from None
     try:
         with os.fdopen(handle, "w", encoding="utf-8") as file:
             file.write(text)
+        os.chmod(temporary, mode)
         os.replace(temporary, path)
     except OSError as problem:
         try:
             os.unlink(temporary)
         except OSError:
             pass
-        raise ModelError(f"cannot write {str(path)!r}: {problem.strerror or problem}") from None
+        raise ModelError(f"cannot write {shown!r}: {problem.strerror or problem}") from None
