@@ -275,12 +275,10 @@ TR = [2, 1.8, 1.6, 1.4, 1.3, 1.2, 1.1, 1, 0.98]
 K = [12, 12.2, 12.5, 13, 13.5, 14.5, 16, 18.5, 22]
 
 
-def test_vehicle_converter_differential_and_lockup():
-    result = load("sdl_vehicle").simulate()
-    locks = event_times(result, "lockup", "-> locked")
-    assert len(locks) == 1 and 4.0 < locks[0] < 4.5
-    # converter at chosen instants, from its tables (speed ratio below the last point)
-    for t in (0.5, 1.0, 2.0, 3.0):
+def assert_converter_follows_its_tables(result, times):
+    """Impeller torque (w_I / K(SR))^2 and turbine torque TR(SR) times it, SR = w_T / w_I below
+    the tables' last point (the converter of sdl_vehicle and sdl_4wd_dynamics)."""
+    for t in times:
         w_i, w_t = at(result, "engine.w", t), at(result, "turbine.w", t)
         sr = w_t / w_i
         assert sr < 0.95
@@ -288,6 +286,23 @@ def test_vehicle_converter_differential_and_lockup():
         assert at(result, "converter.impeller_torque", t) == pytest.approx(tau_i, rel=1e-6)
         assert at(result, "converter.turbine_torque", t) == pytest.approx(
             np.interp(sr, SR, TR) * tau_i, rel=1e-6)
+
+
+def fixed_step_run_agreeing_with_variable_step(name):
+    """The first 2 s on the fixed-step solver (2 ms), checked against the variable-step run."""
+    variable = load(name).simulate(stop_time=2)
+    fixed = load(name).simulate(stop_time=2, solver="fixed", fixed_step=2e-3)
+    assert fixed["body.v"][-1] == pytest.approx(variable["body.v"][-1], rel=5e-3)
+    assert fixed["engine.w"][-1] == pytest.approx(variable["engine.w"][-1], rel=5e-3)
+    assert closure(fixed) < 5e-3
+    return fixed
+
+
+def test_vehicle_converter_differential_and_lockup():
+    result = load("sdl_vehicle").simulate()
+    locks = event_times(result, "lockup", "-> locked")
+    assert len(locks) == 1 and 4.0 < locks[0] < 4.5
+    assert_converter_follows_its_tables(result, (0.5, 1.0, 2.0, 3.0))
     # torque multiplication at launch: turbine torque about twice the impeller torque
     assert at(result, "converter.torque_ratio", 0.3) > 1.85
     # open differential: w_D = (3.6 / 2) (w_S1 + w_S2), side shafts on the rear tires
@@ -306,23 +321,13 @@ def test_vehicle_converter_differential_and_lockup():
 
 
 def test_vehicle_fixed_step_agrees():
-    variable = load("sdl_vehicle").simulate(stop_time=2)
-    fixed = load("sdl_vehicle").simulate(stop_time=2, solver="fixed", fixed_step=2e-3)
-    assert fixed["body.v"][-1] == pytest.approx(variable["body.v"][-1], rel=5e-3)
-    assert fixed["engine.w"][-1] == pytest.approx(variable["engine.w"][-1], rel=5e-3)
-    assert closure(fixed) < 5e-3
+    fixed_step_run_agreeing_with_variable_step("sdl_vehicle")
 
 
 # ---- sdl_4wd_dynamics -------------------------------------------------------------------------
 def test_4wd_open_differentials_split_speed_and_torque():
     result = load("sdl_4wd_dynamics").simulate(log="all")
-    # converter at chosen instants, from its tables (the same tables as sdl_vehicle)
-    for t in (0.5, 1.0, 2.0):
-        w_i, w_t = at(result, "engine.w", t), at(result, "turbine.w", t)
-        tau_i = (w_i / np.interp(w_t / w_i, SR, K)) ** 2
-        assert at(result, "converter.impeller_torque", t) == pytest.approx(tau_i, rel=1e-6)
-        assert at(result, "converter.turbine_torque", t) == pytest.approx(
-            np.interp(w_t / w_i, SR, TR) * tau_i, rel=1e-6)
+    assert_converter_follows_its_tables(result, (0.5, 1.0, 2.0))
     assert at(result, "converter.torque_ratio", 0.3) > 1.85       # torque multiplied at launch
     # gearbox 2.5 and the open center differential (ratio 1): w_D = (w_front + w_rear) / 2
     front, rear = result["front_shaft.R.w"], result["rear_shaft.R.w"]
@@ -354,12 +359,8 @@ def test_4wd_open_differentials_split_speed_and_torque():
 
 
 def test_4wd_fixed_step_agrees():
-    variable = load("sdl_4wd_dynamics").simulate(stop_time=2)
-    fixed = load("sdl_4wd_dynamics").simulate(stop_time=2, solver="fixed", fixed_step=2e-3)
-    assert fixed["body.v"][-1] == pytest.approx(variable["body.v"][-1], rel=5e-3)
-    assert fixed["engine.w"][-1] == pytest.approx(variable["engine.w"][-1], rel=5e-3)
+    fixed = fixed_step_run_agreeing_with_variable_step("sdl_4wd_dynamics")
     assert np.allclose(fixed["front_shaft.T"], fixed["rear_shaft.T"], rtol=1e-6, atol=1e-6)
-    assert closure(fixed) < 5e-3
 
 
 # ---- sdl_power_window -------------------------------------------------------------------------
