@@ -476,3 +476,12 @@ def test_port_diagram_sides_and_markers():
 def test_the_committed_port_diagrams_exist_for_every_block():
     for name, (_, folder) in catalog.entries().items():
         assert (ROOT / "docs" / "blocks" / folder / f"{name}.svg").is_file(), name
+
+
+def test_block_sources_speak_of_this_block_not_of_a_page_the_user_lacks():
+    import re as regex
+
+    for path in sorted((ROOT / "src" / "drivetrain" / "library").rglob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        assert "MODEL_FORMAT" not in text and "../shared" not in text, path
+        assert not regex.search(r"\bthe page\b|\bpage's\b", text, regex.I), path

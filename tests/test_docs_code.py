@@ -116,3 +116,25 @@ def test_failing_blocks_name_the_page_and_line(tmp_path):
     page.write_text("```shell\ndrivetrain check missing.yaml\n```\n")
     with pytest.raises(doc_code.DocCodeError, match=r"`drivetrain check missing.yaml` exits"):
         doc_code.run_page(page, tmp_path)
+
+
+def test_every_relative_link_and_image_of_the_pages_exists():
+    """A clone can follow every link: no page points to a file the repository does not have."""
+    import re
+
+    broken = []
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", text):
+            if "://" in target or target.startswith("mailto:"):
+                continue
+            if not (page.parent / target).exists():
+                broken.append(f"{page.relative_to(ROOT)}: {target}")
+    assert broken == []
+
+
+def test_no_page_points_outside_the_project():
+    for page in PAGES:
+        text = page.read_text(encoding="utf-8")
+        assert "../shared" not in text and "MODEL_FORMAT" not in text, page
+        assert "the page" not in text.lower().replace("the pages", ""), page
