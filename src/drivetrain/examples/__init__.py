@@ -28,6 +28,14 @@ DESCRIPTIONS = {
                        "and 0.9 s and lock and unlock",
 }
 
+# what to look at in the reference cases (their files are kept identical to the published ones)
+LOOK_AT = {
+    "Oscillator": ("mass1.x", "mass2.x"),      # growing at resonance / bounded by the damper
+    "First": ("inertia1.w", "inertia2.w", "inertia3.w", "spring.phi"),
+    "CoupledClutches": ("J1.w", "J2.w", "J3.w", "J4.w", "clutch1.mode", "clutch2.mode",
+                        "clutch3.mode"),
+}
+
 
 def names():
     """Example names, in the order of the descriptions, then any other bundled file."""
@@ -106,8 +114,9 @@ def named_variables(text):
 
 
 def header_variables(name):
-    """The variables (and patterns) the example's header says to look at."""
-    return named_variables(header(name))
+    """The variables (and patterns) the example's header says to look at (for the reference
+    cases, whose files are the published ones, the variables of LOOK_AT)."""
+    return named_variables(header(name)) + list(LOOK_AT.get(resolve(name), ()))
 
 
 def matching(pattern, names):
