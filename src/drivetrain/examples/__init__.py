@@ -11,8 +11,13 @@ not available, and ``missing_blocks(name)`` names what it needs.
 
 import difflib
 import pathlib
+import re
 
 HERE = pathlib.Path(__file__).resolve().parent
+# a dotted name in a header: ``mesh2.R.w``, ``clutch.mode``, a pattern ``sync.*``
+_DOTTED = re.compile(r"(?<![\w.])([A-Za-z_][A-Za-z0-9_*]*(?:\.[A-Za-z_*][A-Za-z0-9_*]*)+)")
+_NOT_VARIABLES = {"e.g", "i.e"}
+_FILE_SUFFIXES = (".csv", ".yaml", ".json")
 
 DESCRIPTIONS = {
     "Oscillator": "two translational masses on springs driven at resonance by sine forces, "
@@ -21,6 +26,14 @@ DESCRIPTIONS = {
              "damper to the housing",
     "CoupledClutches": "four inertias coupled by three friction clutches that engage at 0, 0.4 "
                        "and 0.9 s and lock and unlock",
+}
+
+# what to look at in the reference cases (their files are kept identical to the published ones)
+LOOK_AT = {
+    "Oscillator": ("mass1.x", "mass2.x"),      # growing at resonance / bounded by the damper
+    "First": ("inertia1.w", "inertia2.w", "inertia3.w", "spring.phi"),
+    "CoupledClutches": ("J1.w", "J2.w", "J3.w", "J4.w", "clutch1.mode", "clutch2.mode",
+                        "clutch3.mode"),
 }
 
 
@@ -80,3 +93,39 @@ def missing_blocks(name):
     from ..library import catalog
 
     return sorted(block_types(name) - set(catalog.entries()))
+
+
+def header(name):
+    """The example's leading comment block as text (without the ``#``), one line per line."""
+    lines = []
+    for line in path(name).read_text(encoding="utf-8").splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line[1:].strip())
+    return "\n".join(lines)
+
+
+def named_variables(text):
+    """The variable names and patterns (``sync.*``) a text names, each once, in the order it
+    names them; file names and abbreviations (``First.csv``, ``e.g.``) are not variables."""
+    return list(dict.fromkeys(token for token in _DOTTED.findall(text)
+                              if token not in _NOT_VARIABLES
+                              and not token.endswith(_FILE_SUFFIXES)))
+
+
+def header_variables(name):
+    """The variables (and patterns) the example's header says to look at (for the reference
+    cases, whose files are the published ones, the variables of LOOK_AT)."""
+    return named_variables(header(name)) + list(LOOK_AT.get(resolve(name), ()))
+
+
+def matching(pattern, names):
+    """The names a header's pattern stands for, in their order: ``*`` matches within one part
+    of a dotted name (``detent_*.f``), a last part ``*`` any rest (``sync.*``); a name without
+    ``*`` matches itself."""
+    parts = pattern.split(".")
+    expression = r"\.".join(".+" if part == "*" and index == len(parts) - 1
+                             else re.escape(part).replace(r"\*", "[^.]*")
+                             for index, part in enumerate(parts))
+    compiled = re.compile(expression + r"\Z")
+    return [name for name in names if compiled.match(name)]
