@@ -393,6 +393,7 @@ CHECK_LABELS = {
 def command_check(args):
     model = _load(args.model)
     report = model.check()
+    free = report.pop("unconnected_ports")
     print(f"{args.model}: model {model.name!r} is valid")
     keys = [k for k in CHECK_LABELS if k in report] + [k for k in report if k not in CHECK_LABELS]
     labels = [CHECK_LABELS.get(k, k.replace("_", " ")) for k in keys]
@@ -404,6 +405,9 @@ def command_check(args):
     for pattern in _unmatched(model.log, names):
         print(f"{args.model}: warning: log pattern {pattern!r} matches no variable",
               file=sys.stderr)
+    if free:
+        print(f"{args.model}: warning: {', '.join(free)} {'are' if len(free) > 1 else 'is'} not "
+              "connected to anything (a free end carries no torque or force)", file=sys.stderr)
     return OK
 
 

@@ -45,20 +45,35 @@ class Model(Network):
     def flatten(self):
         return flatten(self)
 
-    def compile(self, use_cache=True):
-        """Compile the equations (or fetch them from the cache); returns the CompiledSystem."""
+    def compile(self, use_cache: bool = True) -> "CompiledSystem":
+        """Compile the equations (or fetch them from the cache); returns the CompiledSystem.
+
+        A network that no simulation could solve (see ``diagnose``) raises a StructureError
+        naming its blocks and ports before anything expensive is done."""
         from ..compile.compiler import compile_network, structure_key
 
         flat = self.flatten()
         key = structure_key(flat)
         if key not in self._compiled:
+            self.diagnose(flat).raise_if_unsolvable()
             self._compiled[key] = compile_network(flat, use_cache=use_cache)
         return self._compiled[key]
 
-    def check(self):
-        """Parse, validate and compile without simulating; a report of the structure."""
-        compiled = self.compile()
+    def diagnose(self, flat: "FlatNetwork | None" = None) -> "Diagnosis":
+        """Unconnected ports and the under- or over-determined parts of the network, found
+        without compiling (``Diagnosis.free_ports``, ``Diagnosis.problems``)."""
+        from ..compile.diagnostics import diagnose
+
+        return diagnose(self.flatten() if flat is None else flat)
+
+    def check(self) -> dict:
+        """Parse, validate and compile without simulating; a report of the structure.
+
+        Raises a StructureError when the network cannot be solved; ``unconnected_ports`` lists
+        the conserving ports connected to nothing (free ends: often a forgotten connection)."""
         flat = self.flatten()
+        free = list(self.diagnose(flat).free_ports)
+        compiled = self.compile()
         return {
             "blocks": len(flat.leaves),
             "nodes": len(flat.nodes),
@@ -70,6 +85,7 @@ class Model(Network):
             "switched_constraints": len(compiled.switched),
             "zero_crossings": len(compiled.zero_crossings),
             "modes": len(compiled.modes),
+            "unconnected_ports": free,
         }
 
     # ---- simulating ----------------------------------------------------------------------
@@ -103,7 +119,14 @@ class Model(Network):
             self._run(runtime, recorder, flat, settings)
         except InitializationError as problem:
             if not recorder.times:  # no consistent start: nothing to keep
-                raise
+                free = self.diagnose(flat).free_ports
+                if not free:
+                    raise
+                several = len(free) > 1
+                raise InitializationError(
+                    f"{problem}; note that {', '.join(free)} {'are' if several else 'is'} not "
+                    "connected to anything, which often leaves the speed of a node without "
+                    "inertia undetermined") from None
             # no consistent state after an event: the run stops there, keeping what it computed
             raise runtime.failure(f"simulation of {self.name!r} stopped: {problem}",
                                   recorder) from None

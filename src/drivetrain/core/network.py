@@ -152,8 +152,12 @@ def flatten(network):
     for leaf_path, component in flat.leaves.items():
         for port in component.active_ports():
             groups.add((leaf_path, port.name))
-    for members in groups.groups():
-        _classify(members, flat)
+    unconnected = [end for members in groups.groups() for end in _classify(members, flat)]
+    if unconnected:
+        names = ", ".join(sorted(f"{path}.{port}" for path, port in unconnected))
+        several = len(unconnected) > 1
+        raise ConnectionError(f"signal input{'s' if several else ''} {names} "
+                              f"{'are' if several else 'is'} not connected to any signal output")
     return flat
 
 
@@ -243,6 +247,8 @@ def _port(flat, end):
 
 
 def _classify(members, flat):
+    """Record one connection group as a node or a signal net; returns its signal inputs when
+    no output feeds them."""
     ports = [(end, _port(flat, end)) for end in members]
     signals = [(end, p) for end, p in ports if p.is_signal]
     conserving = [(end, p) for end, p in ports if not p.is_signal]
@@ -256,19 +262,18 @@ def _classify(members, flat):
             raise ConnectionError(f"connection [{label}] joins ports of different domains "
                                   f"({', '.join(sorted(domains))}); join one domain only")
         flat.nodes.append((conserving[0][1].domain, [end for end, _ in conserving]))
-        return
+        return []
     outputs = [end for end, p in signals if p.direction == "out"]
     inputs = [end for end, p in signals if p.direction == "in"]
     if len(outputs) > 1:
         raise ConnectionError(f"connection [{label}] joins {len(outputs)} signal outputs "
                               f"({', '.join(f'{a}.{b}' for a, b in outputs)}); one output may "
                               "drive any number of inputs")
-    if not outputs and inputs:
-        names = ", ".join(f"{a}.{b}" for a, b in inputs)
-        raise ConnectionError(f"signal input {names} is not connected to any signal output")
-    if outputs:
-        _check_units(outputs[0], inputs, flat)
-        flat.nets.append((outputs[0], inputs))
+    if not outputs:
+        return inputs
+    _check_units(outputs[0], inputs, flat)
+    flat.nets.append((outputs[0], inputs))
+    return []
 
 
 def _check_units(source, sinks, flat):
