@@ -209,7 +209,7 @@ def test_belt_pulley_tension_warning():
     lost = r"BeltPulley block 'p'.*end A and B lost tension at t = 0\.5"
     with pytest.warns(UserWarning, match=lost):
         result = model.simulate(stop_time=1.0)
-    times = [t for t, block, what in result.events if block == "p" and "tension lost" in what]
+    times = [e.time for e in result.events if e.block == "p" and "tension lost" in e.change]
     assert times == [pytest.approx(0.5, abs=1e-6)]
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -434,7 +434,7 @@ def test_rope_drum_bearing_loss_and_tension_warning():
         result = model.simulate(stop_time=0.5)
     assert result["r.tension_a"][-1] == pytest.approx(2.0 - 10.0 * 0.5)
     assert result["r.power_dissipated"][-1] == pytest.approx(0.2 * 25.0)
-    assert [what for _, block, what in result.events if block == "r"] == [
+    assert [e.change for e in result.events if e.block == "r"] == [
         "tension_lost in tension -> tension lost"]
 
 
@@ -467,7 +467,7 @@ def test_chain_slack_phase_in_closed_form(solver):
     x = V * tau * (1 - np.exp(-result.time[slack] / tau))
     assert np.max(np.abs(result["c.x"][slack] - x)) < 1e-7
     assert np.all(result["c.mode"][slack] == 0)
-    changes = [(t, what) for t, block, what in result.events if block == "c"]
+    changes = [(e.time, e.change) for e in result.events if e.block == "c"]
     assert changes[0][1] == "mode slack -> taut (x > S/2)"
     assert changes[0][0] == pytest.approx(t_taut, abs=1e-6 if solver == "variable" else 2e-4)
 

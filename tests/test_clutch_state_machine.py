@@ -54,7 +54,7 @@ def locked_clutch(model, name, limit):
 
 
 def state_changes(result, block="c"):
-    return [e for e in result.events if e[1] == block and e[2].startswith("state")]
+    return [e for e in result.events if e.block == block and e.change.startswith("state")]
 
 
 @pytest.mark.parametrize("settings", SOLVERS, ids=["variable", "fixed"])
@@ -64,10 +64,10 @@ def test_slip_falls_linearly_and_locks_at_the_predicted_time(settings):
     rate = 5.0 * (1 / 1.0 + 1 / 2.0)
     expected = 0.5 + 10.0 / rate
     changes = state_changes(result)
-    assert [c[2] for c in changes] == ["state initial unlocked -> reverse",
-                                       "state reverse -> locked"]
+    assert [c.change for c in changes] == ["state initial unlocked -> reverse",
+                                           "state reverse -> locked"]
     step = settings.get("fixed_step", 1e-6)
-    assert abs(changes[1][0] - expected) <= step
+    assert abs(changes[1].time - expected) <= step
     slipping = (result.time > 0.5) & (result.time < expected - 0.01)
     assert np.allclose(result["c.S"][slipping], -10.0 + rate * (result.time[slipping] - 0.5),
                        atol=1e-5 if settings["solver"] == "variable" else 1e-2)
@@ -92,8 +92,8 @@ def test_locked_clutch_breaks_away_when_the_torque_reaches_the_static_limit(sett
     result = model.simulate(stop_time=2.0, **settings)
     # locked: the clutch passes T*J2/(J1+J2) = 7.5 t, which reaches 6 at t = 0.8
     changes = state_changes(result)
-    assert [c[2] for c in changes] == ["state locked -> reverse"]
-    assert abs(changes[0][0] - 0.8) <= settings.get("fixed_step", 1e-6) + 1e-9
+    assert [c.change for c in changes] == ["state locked -> reverse"]
+    assert abs(changes[0].time - 0.8) <= settings.get("fixed_step", 1e-6) + 1e-9
     before = result.time < 0.79
     assert np.allclose(result["c.t"][before], 7.5 * result.time[before], atol=1e-6)
     after = result.time > 0.81
@@ -131,17 +131,17 @@ def reversal_model(tK, limit):
 def test_slip_reversal(settings):
     # tK = 0: the slip passes zero without locking; M follows the sign of the slip
     free = reversal_model(0.0, 20.0).simulate(stop_time=0.3, **settings)
-    assert [c[2] for c in state_changes(free)] == ["state initial unlocked -> forward",
-                                                   "state forward -> reverse"]
+    assert [c.change for c in state_changes(free)] == ["state initial unlocked -> forward",
+                                                       "state forward -> reverse"]
     assert free["c.S"][-1] < 0 and free["c.M"][-1] == -1
     # tK > 0 and the holding torque (5 N*m) inside the limits: it locks at the reversal
     held = reversal_model(2.0, 20.0).simulate(stop_time=0.5, **settings)
-    assert [c[2] for c in state_changes(held)][-1] == "state forward -> locked"
+    assert [c.change for c in state_changes(held)][-1] == "state forward -> locked"
     assert abs(held["c.S"][-1]) < 1e-8 and held["c.t"][-1] == pytest.approx(5.0, rel=1e-6)
     # holding would need 5 N*m but the limit is 3: it slips through into reverse
     through = reversal_model(2.0, 3.0).simulate(stop_time=0.5, **settings)
-    assert [c[2] for c in state_changes(through)][-2:] == ["state forward -> locked",
-                                                           "state locked -> reverse"]
+    assert [c.change for c in state_changes(through)][-2:] == ["state forward -> locked",
+                                                               "state locked -> reverse"]
     assert through["c.M"][-1] == -1 and through["c.S"][-1] < 0
 
 
@@ -175,9 +175,9 @@ def test_one_way_lock_holding_no_torque_lets_go_when_the_torque_pulls(settings):
     signals(model, tK=0.0, t_plus=1.0, t_minus=-1.0)
     result = model.simulate(stop_time=0.4, **settings)
     changes = state_changes(result)
-    assert [c[2] for c in changes] == ["state initial unlocked -> locked",
-                                       "state locked -> forward"]
-    assert changes[1][0] <= settings.get("fixed_step", 1e-6)
+    assert [c.change for c in changes] == ["state initial unlocked -> locked",
+                                           "state locked -> forward"]
+    assert changes[1].time <= settings.get("fixed_step", 1e-6)
     assert np.allclose(result["J2.w"], 0.0, atol=1e-5)  # nothing reaches the follower
     theory = -4.0 / (2 * np.pi) * (1 - np.cos(2 * np.pi * result.time))
     assert np.allclose(result["J1.w"], theory, atol=1e-4)
@@ -189,8 +189,8 @@ def test_energy_of_the_last_instant_of_slip_is_booked_as_dissipated():
     # kinetic energy, which the friction turns into heat; the balance must still close
     model = signals(two_inertias(tolerance=0.5), tK=5.0)
     result = model.simulate(stop_time=3.0, relative_tolerance=1e-9, absolute_tolerance=1e-12)
-    assert [c[2] for c in state_changes(result)] == ["state initial unlocked -> reverse",
-                                                     "state reverse -> locked"]
+    assert [c.change for c in state_changes(result)] == ["state initial unlocked -> reverse",
+                                                         "state reverse -> locked"]
     balance = result.energy_balance()
     assert balance["relative_closure"] < 1e-6
     # the heat is the whole loss of kinetic energy: 1/2 * 10^2 - 1/2 * 3 * (10/3)^2
@@ -248,7 +248,7 @@ def test_redundant_parallel_locks_share_the_torque_by_the_documented_rule(settin
     rest (5 t - 2 N*m of kinetic torque) up to its own 4 N*m limit, reached at t = 1.2 s."""
     result = parallel_clutches().simulate(stop_time=1.5, **settings)
     step = settings.get("fixed_step", 1e-6)
-    changes = [(round(e[0] / step) * step if step > 1e-6 else e[0], e[1], e[2])
+    changes = [(round(e.time / step) * step if step > 1e-6 else e.time, e.block, e.change)
                for e in result.events]
     assert [c[1:] for c in changes] == [("c2", "state locked -> locked by others"),
                                         ("c1", "state locked -> reverse"),
@@ -267,7 +267,7 @@ def test_redundant_parallel_locks_share_the_torque_by_the_documented_rule(settin
 
 def test_a_lock_parallel_to_a_gear_path_carries_nothing():
     result = parallel_clutches(limits=(3.0,), gear=True).simulate(stop_time=1.0)
-    assert [e[2] for e in result.events] == ["state locked -> locked by others"]
+    assert [e.change for e in result.events] == ["state locked -> locked by others"]
     assert np.all(result["c1.t"] == 0.0)
     assert np.allclose(result["J1.w"], result["J2.w"], atol=1e-9)
     assert np.allclose(result["gear.F.t"], -5.0 * result.time, atol=1e-5)
@@ -289,8 +289,8 @@ def test_two_locked_clutches_in_series_through_a_massless_node(settings):
     model.connect("c2.F", "J2.I")
     result = model.simulate(stop_time=1.0, **settings)
     step = settings.get("fixed_step", 1e-6)
-    assert [e[1:] for e in result.events] == [("c1", "state locked -> reverse")]
-    assert result.events[0][0] == pytest.approx(0.6, abs=step + 1e-9)
+    assert [(e.block, e.change) for e in result.events] == [("c1", "state locked -> reverse")]
+    assert result.events[0].time == pytest.approx(0.6, abs=step + 1e-9)
     tolerance = 1e-6 if settings["solver"] == "variable" else 5e-3
     assert result["J2.w"][-1] == pytest.approx(0.9 + 2.0 * 0.4, abs=tolerance)
     assert result["J1.w"][-1] == pytest.approx(3.3, abs=tolerance)

@@ -18,7 +18,7 @@ TIGHT = dict(relative_tolerance=1e-9, absolute_tolerance=1e-12)
 
 
 def changes(result, block="c", kind="state"):
-    return [what for _, b, what in result.events if b == block and what.startswith(kind)]
+    return [e.change for e in result.events if e.block == block and e.change.startswith(kind)]
 
 
 def step_of(solver):
@@ -176,7 +176,7 @@ def test_cone_locks_at_the_predicted_time_and_holds(solver):
     rate = tau_k * (1 / 1.0 + 1 / 2.0)          # the slip w_F - w_B rises from -10
     lock = 10.0 / rate
     assert changes(result) == ["state initial unlocked -> reverse", "state reverse -> locked"]
-    lock_time = [t for t, b, w in result.events if w == "state reverse -> locked"][0]
+    lock_time = [e.time for e in result.events if e.change == "state reverse -> locked"][0]
     assert lock_time == pytest.approx(lock, abs=1e-4 + step_of(solver))
     slipping_rows = result.time < lock - 0.01
     assert np.allclose(result["c.t"][slipping_rows], tau_k, rtol=1e-9)
@@ -192,7 +192,7 @@ def test_cone_static_limit_breaks_away_at_the_formula(solver):
         stop_time=0.6, **SOLVERS[solver])
     static = 0.35 * 400.0 * cone_radius()
     assert changes(result) == ["state locked -> reverse"]
-    t_break = result.events[0][0]
+    t_break = result.events[0].time
     assert t_break == pytest.approx(static / 100.0, abs=1e-6 + step_of(solver))
     before = result.time < t_break - 2e-3
     assert np.allclose(result["c.t"][before], 100.0 * result.time[before], atol=1e-6)
@@ -337,7 +337,7 @@ def test_loaded_contact_rotational_holds_below_and_slips_above_the_static_limit(
     assert np.allclose(held["c.t"], 4.4, rtol=1e-9)
     slips = held_torque("LoadedContactRotationalFriction", 4.7, 100.0).simulate(
         stop_time=1.0, **SOLVERS[solver])
-    assert changes(slips) == ["state locked -> reverse"] and slips.events[0][0] == 0.0
+    assert changes(slips) == ["state locked -> reverse"] and slips.events[0].time == 0.0
     kinetic = 0.3 * 100.0 * 0.130
     assert np.allclose(slips["c.t"][1:], kinetic, rtol=1e-9)
     # J accelerates with (4.7 - tau_K) / J
@@ -352,7 +352,7 @@ def test_loaded_contact_rotational_breaks_away_at_the_formula(solver):
         stop_time=0.5, **SOLVERS[solver])
     static = 0.35 * 300.0 * annular_radius(0.15, 0.10)
     assert changes(result) == ["state locked -> reverse"]
-    assert result.events[0][0] == pytest.approx(static / 50.0, abs=1e-6 + step_of(solver))
+    assert result.events[0].time == pytest.approx(static / 50.0, abs=1e-6 + step_of(solver))
 
 
 @pytest.mark.parametrize("values, text", [
@@ -450,8 +450,8 @@ def test_loaded_contact_translational_holds_and_breaks_away(solver):
                        translational=True).simulate(stop_time=0.3, **SOLVERS[solver])
     static = 0.35 * 200.0
     assert changes(result) == ["state locked -> reverse"]
-    assert result.events[0][0] == pytest.approx(static / 400.0, abs=1e-6 + step_of(solver))
-    after = result.time > result.events[0][0] + 2e-3
+    assert result.events[0].time == pytest.approx(static / 400.0, abs=1e-6 + step_of(solver))
+    after = result.time > result.events[0].time + 2e-3
     assert np.allclose(result["c.f"][after], 0.3 * 200.0, rtol=1e-9)
 
 
@@ -557,7 +557,7 @@ def test_unidirectional_events_and_energy():
     # tight tolerances: the lock at the start and one release, nothing else; no dissipation
     result = ratchet().simulate(stop_time=1.0, **TIGHT)
     assert changes(result) == ["state initial unlocked -> locked", "state locked -> forward"]
-    assert result.events[1][0] == pytest.approx(0.5, abs=1e-6)
+    assert result.events[1].time == pytest.approx(0.5, abs=1e-6)
     assert result.energy_balance()["relative_closure"] < 1e-6
     assert np.allclose(result["c.power_dissipated"], 0.0, atol=1e-12)
 
@@ -681,7 +681,7 @@ def test_torsional_locking_friction_holds_below_the_static_torque(solver):
     ramp = coupling(torque=("ramp", 4.0), **values).simulate(stop_time=1.1, **SOLVERS[solver])
     assert changes(ramp, "s") == ["state initial unlocked -> locked",
                                   "state locked -> forward"]
-    t_break = ramp.events[-1][0]
+    t_break = ramp.events[-1].time
     assert t_break == pytest.approx(3.0 / 4.0, abs=1e-6 + step_of(solver))
     before = (ramp.time > 0) & (ramp.time < t_break - 2e-3)
     assert np.allclose(ramp["s.friction_torque"][before], -4.0 * ramp.time[before], atol=1e-6)
@@ -699,7 +699,7 @@ def test_torsional_coulomb_decay_sticks_where_the_static_torque_holds(solver):
                      coulomb_friction_torque=2.0, ratio_of_static_to_kinetic_friction=1.5,
                      initial_deformation="0.21 rad")
     result = model.simulate(stop_time=2.5, **SOLVERS[solver])
-    locks = [t for t, b, w in result.events if b == "s" and w.endswith("-> locked")]
+    locks = [e.time for e in result.events if e.block == "s" and e.change.endswith("-> locked")]
     assert len(locks) == 6      # the start and five reversals, each checked for break-away
     # (each reversal comes early by the time the slip takes to cross the band; the
     # fixed-step solver finds each at the end of a step)

@@ -93,12 +93,12 @@ def test_static_limit_holds_and_breaks_away_at_the_formula():
     static = contact_torque(0.35, 1e5, 0.130)
     # the clutch holds J by passing the source torque on to the ground (t > 0); above tau_S
     # the base runs ahead, so the slip w_F - w_B turns negative: reverse
-    events = [e for e in result.events if e[1] == "c"]
-    assert [e[2] for e in events] == ["state locked -> reverse"]
-    assert events[0][0] == pytest.approx(static / 100.0, abs=1e-6)
-    before = result.time < events[0][0] - 1e-3
+    events = [e for e in result.events if e.block == "c"]
+    assert [e.change for e in events] == ["state locked -> reverse"]
+    assert events[0].time == pytest.approx(static / 100.0, abs=1e-6)
+    before = result.time < events[0].time - 1e-3
     assert np.allclose(result["c.t"][before], 100.0 * result.time[before], atol=1e-6)
-    after = result.time > events[0][0] + 1e-3
+    after = result.time > events[0].time + 1e-3
     assert np.allclose(result["c.t"][after], contact_torque(0.3, 1e5, 0.130), rtol=1e-9)
 
 
@@ -151,6 +151,6 @@ def test_coupled_clutches_reference(tmp_path, solver):
                             str(SHARED / "reference" / "CoupledClutches.compare.json"), str(path)],
                            capture_output=True, text=True)
     assert check.returncode == 0, check.stdout
-    locks = [e for e in result.events if e[2].endswith("-> locked")]
+    locks = [e for e in result.events if e.change.endswith("-> locked")]
     assert len(locks) == 4
-    assert math.isclose(locks[0][0], 0.7096, abs_tol=2e-3)
+    assert math.isclose(locks[0].time, 0.7096, abs_tol=2e-3)

@@ -23,11 +23,11 @@ TAU_MAX = 1000.0
 
 
 def events(result, block="c"):
-    return [(t, what) for t, b, what in result.events if b == block]
+    return [(e.time, e.change) for e in result.events if e.block == block]
 
 
 def event_time(result, block, what):
-    times = [t for t, b, w in result.events if b == block and w == what]
+    times = [e.time for e in result.events if e.block == block and e.change == what]
     assert times, f"no event {what!r} of {block}: {result.events}"
     return times[0]
 
@@ -366,8 +366,8 @@ def test_synchronizer_shift_cone_first_then_dog(solver):
     assert np.allclose(np.abs(result["c.cone.t"][slipping]),
                        0.3 * R_CONE * result["c.cone_stop.f"][slipping], rtol=1e-6)
     # the dog teeth go in only once the push passes the detent's peak force (500 N)
-    dog_in = [t for t, b, w in result.events if b == "c.dog" and (
-        w.endswith("-> locked by others") or w.endswith("-> locked"))]
+    dog_in = [e.time for e in result.events if e.block == "c.dog" and (
+        e.change.endswith("-> locked by others") or e.change.endswith("-> locked"))]
     assert dog_in and dog_in[0] > t_lock
     peak = 0.01 + 500.0 / 4000.0
     t_peak = result.time[np.argmax(result["c.detent.f"])]
@@ -481,10 +481,11 @@ def test_double_sided_shifts_to_the_side_of_the_travel(side):
     bound = "lower" if side < 0 else "upper"
     assert event_time(result, "c.cone_stop", f"mode free -> {bound} contact") == pytest.approx(
         contact, rel=1e-3)
-    cone_lock = [t for t, b, w in result.events if b == f"c.cone_{hub}" and w.endswith("-> locked")]
+    cone_lock = [e.time for e in result.events
+                 if e.block == f"c.cone_{hub}" and e.change.endswith("-> locked")]
     assert cone_lock[0] == pytest.approx(lock, rel=5e-3)
     for inner in (f"c.cone_{other}", f"c.dog_{other}"):
-        assert not [w for t, b, w in result.events if b == inner and " locked" in w]
+        assert not [e.change for e in result.events if e.block == inner and " locked" in e.change]
     speeds = {"a": result["J2.w"], "b": result["J3.w"]}
     final = (0.1 * 10.0 + 0.2 * (0.0 if side < 0 else 20.0)) / 0.3
     assert result["J1.w"][-1] == pytest.approx(final, rel=1e-4)

@@ -31,7 +31,7 @@ def at(result, name, t):
 
 
 def event_times(result, block, text):
-    return [t for t, b, what in result.events if b == block and text in what]
+    return [e.time for e in result.events if e.block == block and text in e.change]
 
 
 def closure(result):
@@ -244,14 +244,15 @@ def test_dual_clutch_fixed_step_agrees():
 def test_manual_transmission_synchronizer_matches_speeds_before_the_dog_engages():
     result = load("sdl_manual_transmission").simulate(stop_time=1.2)
     cone_lock = event_times(result, "sync.cone_b", "forward -> locked")
-    dog_in = [t for t, b, w in result.events
-              if b == "sync.dog_b" and (w.endswith("-> locked") or w.endswith("locked by others"))]
+    dog_in = [e.time for e in result.events
+              if e.block == "sync.dog_b" and (e.change.endswith("-> locked")
+                                             or e.change.endswith("locked by others"))]
     clutch_lock = event_times(result, "clutch", "-> locked")
     assert len(cone_lock) == 1 and dog_in and len(clutch_lock) == 1
     assert 0.1 < cone_lock[0] < dog_in[0] < 0.7 < clutch_lock[0]
     # nothing happens on the first-gear side
-    assert not [e for e in result.events if e[1] in ("sync.cone_a", "sync.dog_a")
-                and "-> locked" in e[2]]
+    assert not [e for e in result.events if e.block in ("sync.cone_a", "sync.dog_a")
+                and "-> locked" in e.change]
     # synchronised: the second-gear wheel turns with the output shaft, the input shaft at
     # twice its speed
     t_sync = cone_lock[0] + 0.005

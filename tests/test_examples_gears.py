@@ -44,7 +44,7 @@ def at(result, name, time):
 
 
 def event_times(result, block, change):
-    return [t for t, who, what in result.events if who == block and change in what]
+    return [e.time for e in result.events if e.block == block and change in e.change]
 
 
 # ---- all examples -------------------------------------------------------------------------
@@ -113,7 +113,7 @@ def test_backlash_dead_band_and_first_contact(solver, record_property):
     inside = np.abs(phi) < b * (1 - 1e-6)
     assert np.all(np.abs(torque[inside]) < 1e-9)
     assert np.max(np.abs(phi)) > b                     # the stops are reached
-    knocks = [t for t, who, what in r.events if who == "backlash" and "free ->" in what]
+    knocks = [e.time for e in r.events if e.block == "backlash" and "free ->" in e.change]
     assert len(knocks) >= 4                            # knocking as the motion reverses
     # the follower still turns at half the motor speed (gear ratio 2, opposite directions)
     assert np.allclose(r["gear.F.w"], -r["gear.B.w"] / g, atol=1e-9)

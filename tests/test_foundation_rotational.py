@@ -52,7 +52,7 @@ def impact_model(w0=W0, law="spring_damper", damping=D, stiffness=K, initial=0.0
 
 def contact_rows(result):
     """Row indices from the contact event to the release event (both included)."""
-    (entry, *_), (release, *_) = result.events[:2]
+    entry, release = (event.time for event in result.events[:2])
     return np.flatnonzero((result.time >= entry) & (result.time <= release))
 
 
@@ -86,16 +86,17 @@ def test_hard_stop_spring_damper_impact_matches_closed_form(solver, direction):
     duration, rebound, penetration, torque = damped_contact(w0)
     hit = 0.1 / W0
     side = "upper" if direction > 0 else "lower"
-    events = [(round(t, 12), block, what) for t, block, what in result.events]
+    events = [(round(e.time, 12), e.block, e.change) for e in result.events]
     assert [(b, w) for _, b, w in events] == [("hs", f"mode free -> {side} contact"),
                                              ("hs", f"mode {side} contact -> free")]
     step = 0.0 if solver == "variable" else FIXED["fixed_step"]
-    assert result.events[0][0] == pytest.approx(hit, abs=1e-9 + step)
-    assert result.events[1][0] - result.events[0][0] == pytest.approx(duration, abs=1e-8 + 2 * step)
+    assert result.events[0].time == pytest.approx(hit, abs=1e-9 + step)
+    entry, release = result.events[:2]
+    assert release.time - entry.time == pytest.approx(duration, abs=1e-8 + 2 * step)
     assert result["J.w"][-1] == pytest.approx(rebound, rel=tolerance(solver, 1e-6, 0.03))
     # the contact torque while in contact follows k*p + d*w of the closed form
     rows = np.flatnonzero(result["hs.mode"] == direction)
-    tau = result.time[rows] - result.events[0][0]
+    tau = result.time[rows] - result.events[0].time
     expected = torque(tau)
     scale = np.max(np.abs(expected))
     if solver == "variable":
@@ -124,10 +125,11 @@ def test_hard_stop_spring_damper_impact_matches_closed_form(solver, direction):
 def test_hard_stop_without_damping_rebounds_at_impact_speed(solver, law):
     result = impact_model(law=law, damping=0.0).simulate(stop_time=0.15, **settings(solver, 1e-4))
     duration = math.pi / math.sqrt(K / J)
-    assert [what for _, _, what in result.events] == ["mode free -> upper contact",
-                                                     "mode upper contact -> free"]
+    assert [e.change for e in result.events] == ["mode free -> upper contact",
+                                                 "mode upper contact -> free"]
     step = 0.0 if solver == "variable" else FIXED["fixed_step"]
-    assert result.events[1][0] - result.events[0][0] == pytest.approx(duration, abs=1e-8 + 2 * step)
+    entry, release = result.events[:2]
+    assert release.time - entry.time == pytest.approx(duration, abs=1e-8 + 2 * step)
     assert result["J.w"][-1] == pytest.approx(-W0, rel=tolerance(solver, 1e-7, 0.03))
     balance = result.energy_balance()
     assert abs(balance["dissipated"][-1]) < 1e-12
@@ -165,10 +167,11 @@ def no_pull_reference(w0, k=K, d=D, inertia=J):
 def test_hard_stop_no_pull_never_pulls_and_matches_reference(solver):
     result = impact_model(law="no_pull").simulate(stop_time=0.15, **settings(solver, 2e-5))
     duration, speed, heat = no_pull_reference(W0)
-    assert [what for _, _, what in result.events] == ["mode free -> upper contact",
-                                                     "mode upper contact -> free"]
+    assert [e.change for e in result.events] == ["mode free -> upper contact",
+                                                 "mode upper contact -> free"]
     step = 0.0 if solver == "variable" else FIXED["fixed_step"]
-    assert result.events[1][0] - result.events[0][0] == pytest.approx(duration, abs=1e-7 + 2 * step)
+    entry, release = result.events[:2]
+    assert release.time - entry.time == pytest.approx(duration, abs=1e-7 + 2 * step)
     assert result["J.w"][-1] == pytest.approx(speed, rel=tolerance(solver, 1e-5, 0.03))
     t = result["hs.t"]
     assert np.all(t >= -1e-12)               # the upper stop only pushes R back
@@ -206,9 +209,9 @@ def test_hard_stop_starting_in_contact(solver, initial, side, p0):
     assert result["hs.mode"][0] == (1 if side == "upper" else -1)
     assert result["hs.phi"][0] == initial
     assert result["hs.t"][0] == pytest.approx(K * p0, rel=1e-12)
-    assert [what for _, _, what in result.events] == [f"mode {side} contact -> free"]
+    assert [e.change for e in result.events] == [f"mode {side} contact -> free"]
     step = 0.0 if solver == "variable" else FIXED["fixed_step"]
-    assert result.events[0][0] == pytest.approx(math.pi / (2 * wn), abs=1e-8 + 2 * step)
+    assert result.events[0].time == pytest.approx(math.pi / (2 * wn), abs=1e-8 + 2 * step)
     # released with the speed of the stored contact energy, then free flight
     assert result["J.w"][-1] == pytest.approx(-p0 * wn, rel=tolerance(solver, 1e-7, 0.03))
     balance = result.energy_balance()
@@ -220,7 +223,7 @@ def test_hard_stop_starting_in_a_stiff_contact_keeps_its_initial_angle():
     result = model.simulate(stop_time=1e-3, output_interval=1e-5, **VARIABLE)
     wn = math.sqrt(1e6 / J)
     assert result["hs.phi"][0] == 0.12 and result["hs.t"][0] == pytest.approx(2e4, rel=1e-12)
-    assert result.events[0][0] == pytest.approx(math.pi / (2 * wn), rel=1e-7)
+    assert result.events[0].time == pytest.approx(math.pi / (2 * wn), rel=1e-7)
     assert result["J.w"][-1] == pytest.approx(-0.02 * wn, rel=1e-6)
 
 
@@ -239,9 +242,10 @@ def test_hard_stop_with_default_contact_parameters():
     model = impact_model(damping=0.1, stiffness=1e6)
     result = model.simulate(stop_time=0.1, output_interval=1e-3, **VARIABLE)
     duration, rebound, _, _ = damped_contact(W0, k=1e6, d=0.1)
-    assert [what for _, _, what in result.events] == ["mode free -> upper contact",
-                                                     "mode upper contact -> free"]
-    assert result.events[1][0] - result.events[0][0] == pytest.approx(duration, rel=1e-3)
+    assert [e.change for e in result.events] == ["mode free -> upper contact",
+                                                 "mode upper contact -> free"]
+    entry, release = result.events[:2]
+    assert release.time - entry.time == pytest.approx(duration, rel=1e-3)
     assert result["J.w"][-1] == pytest.approx(rebound, rel=1e-6)
     assert result.energy_balance()["relative_closure"] < 1e-6
 
@@ -263,8 +267,9 @@ def test_hard_stop_parameters_change_without_recompiling():
     assert model.compile() is first
     result = model.simulate(stop_time=0.1, output_interval=1e-4, **VARIABLE)
     duration, rebound, _, _ = damped_contact(W0, k=400.0)
-    assert result.events[0][0] == pytest.approx(0.05 / W0, abs=1e-9)
-    assert result.events[1][0] - result.events[0][0] == pytest.approx(duration, abs=1e-8)
+    assert result.events[0].time == pytest.approx(0.05 / W0, abs=1e-9)
+    entry, release = result.events[:2]
+    assert release.time - entry.time == pytest.approx(duration, abs=1e-8)
     assert result["J.w"][-1] == pytest.approx(rebound, rel=1e-6)
 
 

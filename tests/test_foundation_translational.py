@@ -372,7 +372,7 @@ def impact_model(v0=1.3, k=1e4, c=20.0, law="spring_damper", m=1.0, **stop):
 
 
 def events_of(result, block="stop"):
-    return [(t, what) for t, path, what in result.events if path == block]
+    return [(e.time, e.change) for e in result.events if e.block == block]
 
 
 def test_hard_stop_impact_with_damping_matches_closed_form():

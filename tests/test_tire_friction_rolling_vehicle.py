@@ -31,7 +31,8 @@ def settings(solver, **more):
 
 
 def state_events(result, block):
-    return [(t, what) for t, b, what in result.events if b == block and what.startswith("state")]
+    return [(e.time, e.change) for e in result.events
+            if e.block == block and e.change.startswith("state")]
 
 
 def closure(result):

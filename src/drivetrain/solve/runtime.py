@@ -271,11 +271,15 @@ class Runtime:
             y[self.compiled.accumulators[1]] += loss
 
     def _record_changes(self, t, before):
+        from ..events import Event, cause_of
+
         for index in np.flatnonzero(self.m != before):
             path, name, _, log, labels = self.compiled.modes[index]
             if log or labels:  # internal flags change silently
-                self.events.append((t, path, f"{name} {_label(self.compiled, index, before[index])}"
-                                             f" -> {_label(self.compiled, index, self.m[index])}"))
+                self.events.append(Event(
+                    float(t), path, name, _label(self.compiled, index, before[index]),
+                    _label(self.compiled, index, self.m[index]),
+                    cause_of(self, t, path, before, self.m)))
 
     def share_redundant_locks(self, t, y, yp, before):
         """Locks whose velocity constraint the others already impose carry no torque.
