@@ -12,8 +12,9 @@ chain becomes taut), the steady taut stretch, events.  All: tension faults stopp
 with partial results, tension warnings, defaults, visibility and every validation rule.
 """
 
+import logging
 import math
-import warnings
+import re
 
 import numpy as np
 import pytest
@@ -198,7 +199,7 @@ def test_belt_pulley_maximum_tension_stops_the_run_with_partial_results(solver):
     assert len(partial.time) > 100                      # the rows before the failure
 
 
-def test_belt_pulley_tension_warning():
+def test_belt_pulley_tension_warning(caplog):
     model = held_belt(tail=10.0, tension_warning="warn_if_either_belt_end_loses_tension")
     model.add("ramp", "Ramp", slope=20.0, unit="N")  # tail tension 10 - 20 t: zero at 0.5 s
     model.add("extra", "IdealForceSource")
@@ -207,13 +208,16 @@ def test_belt_pulley_tension_warning():
     model.connect("extra.C", "t0.V")
     # end B is held, so its tension is e^(f theta) times A's: both reach zero together
     lost = r"BeltPulley block 'p'.*end A and B lost tension at t = 0\.5"
-    with pytest.warns(UserWarning, match=lost):
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         result = model.simulate(stop_time=1.0)
+    assert [r.levelname for r in caplog.records] == ["WARNING"]
+    assert re.match(lost, caplog.records[0].getMessage())
+    caplog.clear()
     times = [e.time for e in result.events if e.block == "p" and "tension lost" in e.change]
     assert times == [pytest.approx(0.5, abs=1e-6)]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         held_belt().simulate(stop_time=0.1)   # default: no check, no warning
+    assert caplog.records == []
 
 
 # ---- Belt Drive --------------------------------------------------------------------------
@@ -417,7 +421,7 @@ def test_rope_drum_atwood_machine(solver):
     assert result.energy_balance()["relative_closure"] < 1e-6
 
 
-def test_rope_drum_bearing_loss_and_tension_warning():
+def test_rope_drum_bearing_loss_and_tension_warning(caplog):
     model = dt.Model("slack_rope")
     grounds(model)
     model.add("r", "RopeDrum", tension_warning="warn_if_either_rope_end_loses_tension",
@@ -430,8 +434,9 @@ def test_rope_drum_bearing_loss_and_tension_warning():
     model.connect("r.B", "mb.M")
     force(model, "hold", "r.B", -3.0)
     lost = r"RopeDrum block 'r'.*rope end A lost tension at t = 0\.2"
-    with pytest.warns(UserWarning, match=lost):
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         result = model.simulate(stop_time=0.5)
+    assert [re.match(lost, r.getMessage()) is not None for r in caplog.records] == [True]
     assert result["r.tension_a"][-1] == pytest.approx(2.0 - 10.0 * 0.5)
     assert result["r.power_dissipated"][-1] == pytest.approx(0.2 * 25.0)
     assert [e.change for e in result.events if e.block == "r"] == [

@@ -110,8 +110,9 @@ def test_several_problems_one_line_each(tmp_path):
                    lines=3, prefix=path)
 
 
-def test_missing_file(tmp_path):
-    expect_problem(drivetrain("run", tmp_path / "none.yaml"), 1, "none.yaml: no such file")
+def test_missing_file_is_a_usage_error(tmp_path):
+    for command in ("run", "check"):
+        expect_problem(drivetrain(command, tmp_path / "none.yaml"), 2, "none.yaml: no such file")
 
 
 def test_check_reports_structure_errors(tmp_path):
@@ -171,7 +172,7 @@ def test_stop_time_override_is_validated(tmp_path):
     (["run", "MODEL", "--solver", "euler"], "invalid choice: 'euler'"),
     (["run", "MODEL", "--stop-time", "soon"], "invalid float value: 'soon'"),
     (["run", "MODEL", "--format", "mat"], "--format needs --out"),
-    (["run"], "required: MODEL.yaml"),
+    (["run"], "name the model file"),
     ([], "name a command"),
     (["simulate"], "invalid choice: 'simulate'"),
     (["examples", "Oscilator"], "did you mean 'Oscillator'"),
@@ -398,7 +399,7 @@ def test_console_script_is_installed():
 def test_main_returns_exit_codes_in_process(tmp_path, capsys):
     assert cli.main(["--version"]) == 0
     assert cli.main(["run"]) == 2
-    assert cli.main(["check", str(tmp_path / "none.yaml")]) == 1
+    assert cli.main(["check", str(tmp_path / "none.yaml")]) == 2
     err = capsys.readouterr().err
     assert "none.yaml: no such file" in err
 

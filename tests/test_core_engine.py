@@ -207,7 +207,8 @@ def test_two_torque_sources_at_a_node_leave_its_motion_undetermined():
     with pytest.raises(dt.StructureError) as info:
         model.check()
     message = str(info.value)
-    assert "undetermined" in message and "blocks involved: a, b" in message
+    assert "the speed of node [a.R, b.R] is not determined" in message
+    assert "blocks involved: a, b" in message
 
 
 def test_two_references_on_one_node_over_constrain_it():
@@ -218,7 +219,7 @@ def test_two_references_on_one_node_over_constrain_it():
     model.connect("J.I", "g1.W", "g2.W")
     with pytest.raises(dt.StructureError) as info:
         model.check()
-    assert "over-constrained" in str(info.value)
+    assert "impose more conditions than there are unknowns" in str(info.value)
     assert "g1" in str(info.value) and "g2" in str(info.value)
 
 
@@ -362,7 +363,8 @@ def test_result_layout_and_csv(tmp_path):
     data = np.loadtxt(path, delimiter=",", skiprows=1)
     assert np.allclose(data[:, 1 + result.names.index("J.phi")], result["J.phi"], rtol=1e-15)
     frame = result.to_dataframe()
-    assert list(frame.columns) == ["time"] + result.names
+    assert list(frame.columns) == result.names and frame.index.name == "time"
+    assert np.array_equal(frame.index, result.time)
     logged = oscillator().simulate(stop_time=0.1, log=["J.*"])
     assert set(logged.names) == {"J.w", "J.phi", "J.I.w", "J.I.t"}
 

@@ -3,7 +3,12 @@
     import drivetrain as dt
     model = dt.Model("demo")            # or dt.load("model.yaml")
     result = model.simulate(stop_time=1.0)
+
+Warnings of the library (a belt losing tension, ...) go to the ``drivetrain`` logger of the
+standard ``logging`` module.
 """
+
+import importlib as _importlib
 
 __version__ = "0.1.0"
 
@@ -16,19 +21,27 @@ from .errors import (  # noqa: F401
     StructureError,
 )
 
+# the heavy modules are imported on first use, so that the command line starts quickly:
+# public name -> (module, attribute)
+_LAZY = {
+    "Model": (".core.model", "Model"),
+    "load": (".modelfile", "load"),
+    "SimulationResult": (".results", "SimulationResult"),
+    "Event": (".events", "Event"),
+    # the analysis functions join here once drivetrain/analysis/ provides them, e.g.
+    # "sweep": (".analysis.sweep", "sweep")
+}
+
+__all__ = ["ConnectionError", "InitializationError", "ModelError",
+           "ParameterError", "SimulationError", "StructureError", *_LAZY]
+
 
 def __getattr__(name):
-    # heavy modules are imported on first use, so that the command line starts quickly
-    if name == "Model":
-        from .core.model import Model
-
-        return Model
-    if name == "SimulationResult":
-        from .results import SimulationResult
-
-        return SimulationResult
-    if name == "load":
-        from .modelfile import load
-
-        return load
+    if name in _LAZY:
+        module, attribute = _LAZY[name]
+        return getattr(_importlib.import_module(module, __name__), attribute)
     raise AttributeError(f"module 'drivetrain' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

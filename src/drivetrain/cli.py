@@ -1,8 +1,9 @@
 """The ``drivetrain`` command line.
 
-    drivetrain run MODEL.yaml [--stop-time T] [--solver variable|fixed] [--out results.csv]
+    drivetrain run MODEL.yaml [--stop-time T] [--output-interval DT] [--solver variable|fixed]
+                              [--set NAME=VALUE ...] [--out results.csv]
                               [--format csv|parquet|mat] [--log PATTERN ...] [--plot VAR ...]
-    drivetrain check MODEL.yaml
+    drivetrain check MODEL.yaml [--set NAME=VALUE ...]
     drivetrain blocks [--json]
     drivetrain describe TYPE [--json]
     drivetrain update OLD.yaml -o NEW.yaml
@@ -91,13 +92,16 @@ def build_parser():
     parser.add_argument("--version", action="version", version=f"drivetrain {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    run = commands.add_parser("run", help="simulate a model file and save the results")
-    run.add_argument("model", metavar="MODEL.yaml")
+    run = commands.add_parser("run", help="simulate a model file and save the results",
+                              epilog=MODEL_AFTER_LISTS)
+    run.add_argument("model", metavar="MODEL.yaml", nargs="?")
     _run_options(run)
+    _set_option(run)
     run.set_defaults(handler=command_run)
 
     check = commands.add_parser("check", help="parse, validate and compile a model file")
     check.add_argument("model", metavar="MODEL.yaml")
+    _set_option(check)
     check.set_defaults(handler=command_check)
 
     blocks = commands.add_parser("blocks", help="list every block type with its library folder")
@@ -126,12 +130,30 @@ def build_parser():
     examples.add_argument("--format", choices=FORMATS, help="format of --out")
     examples.add_argument("--plot", nargs="+", action="extend", metavar="VAR",
                           help="plot variables to <out stem>.png")
-    examples.set_defaults(handler=command_examples, stop_time=None, solver=None, log=None)
+    examples.set_defaults(handler=command_examples, stop_time=None, solver=None, log=None,
+                          output_interval=None, assignments=[])
     return parser
+
+
+MODEL_AFTER_LISTS = ("--log and --plot take one or more names; a name ending in .yaml, .yml or "
+                     ".json is the model file, so these options may come before it: "
+                     "'drivetrain run --plot J.w model.yaml' works like "
+                     "'drivetrain run model.yaml --plot J.w'.")
+MODEL_SUFFIXES = (".yaml", ".yml", ".json")
+
+
+def _set_option(parser):
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        dest="assignments",
+                        help="set a parameter before simulating, a value as in model files "
+                             "(--set J.inertia=2 --set 'clutch.effective_torque_radius=150 mm'"
+                             "; VALUE null restores the default); repeatable")
 
 
 def _run_options(parser):
     parser.add_argument("--stop-time", type=float, metavar="T", help="stop time in s")
+    parser.add_argument("--output-interval", type=float, metavar="DT",
+                        help="interval of the output grid in s (events are added exactly)")
     parser.add_argument("--solver", choices=("variable", "fixed"))
     parser.add_argument("--out", metavar="FILE", help="results file (csv, parquet or mat)")
     parser.add_argument("--format", choices=FORMATS,
@@ -164,10 +186,42 @@ def problem_lines(error, source=None):
     return out
 
 
-def _load(path):
+def _load(path, assignments=()):
+    """The model of a file, with the ``--set NAME=VALUE`` assignments applied."""
+    import yaml
+
     from .modelfile import load
 
-    return load(path)
+    if not os.path.exists(path):
+        raise UsageError(f"{path}: no such file")
+    model = load(path)
+    for text in assignments:
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise UsageError(f"--set {text!r}: write --set NAME=VALUE, e.g. --set J.inertia=2 "
+                             "(VALUE null restores the default)")
+        try:
+            value = yaml.safe_load(value)
+        except yaml.YAMLError:
+            pass  # not YAML: the text itself, which set() judges
+        model.set(name.strip(), value)
+    return model
+
+
+def _model_argument(args):
+    """The model file of ``run``, also when --log or --plot came before it and took it as one of
+    their names (see MODEL_AFTER_LISTS)."""
+    found = [args.model] if args.model else []
+    for option in ("log", "plot"):
+        names = getattr(args, option) or []
+        found += [name for name in names if name.lower().endswith(MODEL_SUFFIXES)]
+        setattr(args, option, [name for name in names
+                               if not name.lower().endswith(MODEL_SUFFIXES)] or None)
+    if not found:
+        raise UsageError("name the model file: drivetrain run MODEL.yaml [options]")
+    if len(found) > 1:
+        raise UsageError(f"one model file at a time, got {', '.join(found)}")
+    return found[0]
 
 
 # ---- run ------------------------------------------------------------------------------------
@@ -175,8 +229,9 @@ def command_run(args):
     import time
 
     started = time.perf_counter()
+    args.model = _model_argument(args)
     check_output_options(args)
-    model = _load(args.model)
+    model = _load(args.model, args.assignments)
     return simulate_file(args.model, model, args, started)
 
 
@@ -230,6 +285,8 @@ def simulate_file(source, model, args, started=None):
     overrides = {}
     if args.stop_time is not None:
         overrides["stop_time"] = args.stop_time
+    if args.output_interval is not None:
+        overrides["output_interval"] = args.output_interval
     if args.solver:
         overrides["solver"] = args.solver
     settings = model.settings(**overrides)
@@ -261,7 +318,7 @@ def simulate_file(source, model, args, started=None):
     progress = Progress(settings["start_time"], settings["stop_time"]) \
         if sys.stderr.isatty() else None
     try:
-        with progress if progress else _nothing(), _quiet():
+        with progress if progress else _nothing(), _quiet(), _warnings_shown(source):
             result = model.simulate(log=log, progress=progress.update if progress else None,
                                     **overrides)
     except SimulationError as error:
@@ -285,7 +342,7 @@ def simulate_file(source, model, args, started=None):
     if plots:
         image = plot_path(source, args.out)
         try:
-            result.plot(*plots, path=image)
+            result.plot(*plots, path=image, title=model.name)
         except OSError as problem:
             raise ModelError(f"cannot write {image!r}: {problem.strerror or problem}") from None
         saved.append(f"plot in {image}")
@@ -325,6 +382,24 @@ def _quiet():
     with warnings.catch_warnings(), contextlib.redirect_stdout(io.StringIO()):
         warnings.simplefilter("ignore", RuntimeWarning)
         yield
+
+
+@contextlib.contextmanager
+def _warnings_shown(source):
+    """The library's warnings (the ``drivetrain`` logger) as ``MODEL: warning: ...`` lines."""
+    import logging
+
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(f"{source}: warning: %(message)s"))
+    handler.setLevel(logging.WARNING)
+    logger = logging.getLogger("drivetrain")
+    logger.addHandler(handler)
+    propagate, logger.propagate = logger.propagate, False
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.propagate = propagate
 
 
 class _nothing:
@@ -391,7 +466,7 @@ CHECK_LABELS = {
 
 
 def command_check(args):
-    model = _load(args.model)
+    model = _load(args.model, args.assignments)
     report = model.check()
     free = report.pop("unconnected_ports")
     print(f"{args.model}: model {model.name!r} is valid")

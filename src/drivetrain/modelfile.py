@@ -20,12 +20,19 @@ always read as text, duplicate keys are errors, and anchors, aliases and merge k
 work as usual, so one block's parameters can be reused by another.
 """
 
+from __future__ import annotations
+
 import difflib
 import math
+import os
 import pathlib
 import re
+from typing import TYPE_CHECKING
 
 from .errors import ModelError, ParameterError, StructureError
+
+if TYPE_CHECKING:
+    from .core.model import Model
 
 FORMAT_VERSION = 2
 TOP_LEVEL_KEYS = ("format_version", "name", "blocks", "connections", "simulation", "log",
@@ -51,7 +58,7 @@ class ModelFileError(ModelError):
         self.errors = list(errors) if errors is not None else [self]
 
 
-def load(path):
+def load(path: str | os.PathLike) -> Model:
     """Read a model file (YAML, or JSON by its ``.json`` suffix) into a ``drivetrain.Model``.
 
     Raises a ``drivetrain.ModelError`` subclass for anything wrong with the file; its message
@@ -498,7 +505,10 @@ class _Reader:
         ok = True
         for key, value in values.items():
             try:
-                block.set(key, value)
+                if value is None and cls.declaration(key) is not None:
+                    raise block.error("no value given (None); give a value, or leave the "
+                                      "parameter out to keep its default", key)
+                block.set(key, self.relative_to_file(cls.declaration(key), value))
             except ModelError as error:
                 self.problem(error, inside)
                 ok = False
@@ -509,6 +519,14 @@ class _Reader:
                 self.problem(error, inside)
                 ok = False
         return ok
+
+    def relative_to_file(self, declaration, value):
+        """A file name that a parameter gives relative to the model file's folder, as a path
+        that works from any working directory."""
+        if getattr(declaration, "is_path", False) and isinstance(value, str) and value \
+                and value == value.strip() and not os.path.isabs(value):
+            return os.path.join(os.path.dirname(self.source), value)
+        return value
 
     def block_class(self, type_name, where):
         known = self.library_types()

@@ -6,25 +6,58 @@ outputs as ``<block>.<port>``.  Rows are the output grid plus the exact event ti
 with the values after the event).
 """
 
+from __future__ import annotations
+
 import fnmatch
+import html
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+if TYPE_CHECKING:
+    import pandas
+    import pint
+
+    from .events import Event
+
+
+def without_round_off(values: np.ndarray) -> np.ndarray:
+    """The values with round-off noise replaced by exact zeros.
+
+    The rule, column by column: a value is noise when its magnitude is below the resolution of
+    the column's largest magnitude (machine epsilon, 2.2e-16, times it): added to that value it
+    would change nothing.  Values in the subnormal range (below 2.2e-308) are zero in any
+    column.  A torque that is 9.7e-53 N*m while the column reaches 40 N*m is therefore shown as
+    0; a column whose values are all small (1e-9 rad of a tiny deformation) keeps them."""
+    values = np.array(values, dtype=float)
+    if values.size == 0:
+        return values
+    magnitude = np.abs(values)
+    largest = np.max(np.where(np.isfinite(magnitude), magnitude, 0.0), axis=0)
+    floor = np.maximum(np.finfo(float).eps * largest, np.finfo(float).tiny)
+    values[magnitude < floor] = 0.0
+    return values
+
 
 class SimulationResult:
+    """The result of a simulation: ``time``, one column per logged variable (``result["J.w"]``,
+    SI units, ``units``), ``events``, ``stats`` and the energy bookkeeping.
+
+    Values below the round-off of their column are exact zeros (see ``without_round_off``)."""
+
     def __init__(self, time, names, units, values, events, stats, energy=None, modes=None):
         self.time = np.asarray(time, dtype=float)
         self.names = list(names)
         self.units = dict(zip(names, units))
-        self._values = values            # 2-D array, one column per name
+        self._values = without_round_off(values)  # 2-D array, one column per name
         self._column = {name: i for i, name in enumerate(names)}
-        self.events = list(events)       # (time, block, what changed)
+        self.events: list[Event] = list(events)
         self.stats = dict(stats)
         self._energy = energy
         self.modes = modes or {}         # mode column name -> array of values
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> np.ndarray:
         if name == "time":
             return self.time
         if name not in self._column:
@@ -35,26 +68,58 @@ class SimulationResult:
             raise KeyError(f"no logged variable {name!r}{hint}")
         return self._values[:, self._column[name]]
 
-    def __contains__(self, name):
+    def __contains__(self, name: object) -> bool:
         return name in self._column
 
-    def __len__(self):
+    def __len__(self) -> int:
         return self.time.size
 
-    def unit(self, name):
+    def __repr__(self) -> str:
+        span = f"t = {self.time[0]:g} to {self.time[-1]:g} s" if len(self) else "no rows"
+        return (f"<SimulationResult {span}, {len(self)} rows, {len(self.names)} variables, "
+                f"{len(self.events)} event{'' if len(self.events) == 1 else 's'}>")
+
+    def _repr_html_(self) -> str:
+        """A table of the variables (unit, first, last, minimum, maximum) and the events."""
+        rows = []
+        for name in self.names:
+            values = self[name]
+            numbers = [values[0], values[-1], values.min(), values.max()] if len(self) else []
+            cells = "".join(f"<td>{x:.6g}</td>" for x in numbers)
+            rows.append(f"<tr><td>{html.escape(name)}</td>"
+                        f"<td>{html.escape(self.units[name])}</td>{cells}</tr>")
+        table = ("<table><tr><th>variable</th><th>unit</th><th>first</th><th>last</th>"
+                 "<th>min</th><th>max</th></tr>" + "".join(rows) + "</table>")
+        events = "".join(f"<li>{html.escape(str(event))}</li>" for event in self.events)
+        return (f"<p>{html.escape(repr(self))}</p>{table}"
+                + (f"<p>events:</p><ul>{events}</ul>" if events else ""))
+
+    def unit(self, name: str) -> str:
         return self.units[name]
 
-    def mode_history(self, name):
+    def quantity(self, name: str) -> pint.Quantity:
+        """The column ``name`` as a pint Quantity array in its SI unit: ``result.quantity("J.w")
+        .to("rpm")``."""
+        from . import units
+
+        values = self[name]
+        unit = "s" if name == "time" else self.units[name]
+        return units.registry().Quantity(values, unit)
+
+    def mode_history(self, name: str) -> list[tuple[float, float]]:
         """[(time, value)] at the start and at every change of a mode column."""
         values = self[name]
         changes = [0] + [i for i in range(1, len(values)) if values[i] != values[i - 1]]
         return [(float(self.time[i]), float(values[i])) for i in changes]
 
-    def to_dataframe(self):
+    def to_dataframe(self) -> pandas.DataFrame:
+        """A pandas DataFrame indexed by time (index name ``time``, s), one column per logged
+        variable; ``frame.attrs["units"]`` maps each column to its unit."""
         import pandas as pd
 
-        frame = pd.DataFrame(self._values, columns=self.names)
-        frame.insert(0, "time", self.time)
+        frame = pd.DataFrame(self._values, columns=self.names,
+                             index=pd.Index(self.time, name="time"))
+        frame.attrs["units"] = dict(self.units)
         return frame
 
     def to_csv(self, path):
@@ -78,7 +143,7 @@ class SimulationResult:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        table = pa.Table.from_pandas(self.to_dataframe(), preserve_index=False)
+        table = pa.Table.from_pandas(self.to_dataframe().reset_index(), preserve_index=False)
         units = {"time": "s", **{name: self.units[name] for name in self.names}}
         metadata = dict(table.schema.metadata or {})
         metadata[b"drivetrain.units"] = json.dumps(units).encode("utf-8")
@@ -112,12 +177,14 @@ class SimulationResult:
                 os.remove(temporary)
         return path
 
-    def plot(self, *names, path=None):
+    def plot(self, *names: str, path: str | os.PathLike | None = None,
+             title: str | None = None):
         """Plot variables against time, one subplot per unit (the unit labels its y axis).
 
         With ``path`` the figure is written there (PNG by its suffix, any matplotlib format) with
         the Agg renderer, so no display is needed, and the path is returned; without it the
         pyplot figure is returned for interactive use.  No names: every logged variable.
+        ``title`` (e.g. the model's name) is written above the plots.
         """
         names = list(names) or list(self.names)
         for name in names:
@@ -146,6 +213,8 @@ class SimulationResult:
             ax.grid(True, alpha=0.3)
             ax.legend(loc="best", fontsize="small")
         axes[-1].set_xlabel("time [s]")
+        if title:
+            figure.suptitle(title)
         figure.tight_layout()
         if path is None:
             return figure
@@ -159,7 +228,7 @@ class SimulationResult:
                 os.remove(temporary)
         return path
 
-    def energy_balance(self):
+    def energy_balance(self) -> dict:
         """Energy bookkeeping over time (J).
 
         ``supplied``: work done on the network by sources; ``stored``: change of the energy held

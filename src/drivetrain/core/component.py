@@ -34,11 +34,51 @@ class Component:
         self.values = {}
         self.explicit = set()
         for declaration in self.parameters:
-            where = f"{self.type_name()} block {name!r}, parameter {declaration.name!r} (default)"
-            self.values[declaration.name] = (
-                declaration.default if declaration.is_choice else declaration.default_si(where))
+            self.values[declaration.name] = self._default(declaration)
         for key, value in values.items():
             self.set(key, value)
+
+    def _default(self, declaration):
+        if declaration.is_choice:
+            return declaration.default
+        return declaration.default_si(f"{self.where(declaration.name)} (default)")
+
+    def __repr__(self):
+        shown = ", ".join(f"{name}={self.shown_value(name)}" for name in sorted(self.explicit))
+        return f"<{self.where()}{': ' + shown if shown else ''}>"
+
+    def _repr_html_(self):
+        """The block's ports and its parameters (value, unit, set or default) as tables."""
+        import html
+
+        def domain(port):
+            return f"signal {port.direction}" if port.is_signal else port.domain.name
+
+        ports = "".join(f"<tr><td>{html.escape(port.name)}</td><td>{domain(port)}</td>"
+                        f"<td>{html.escape(port.description)}</td></tr>"
+                        for port in self.active_ports())
+        rows = "".join(f"<tr><td>{html.escape(d.name)}</td>"
+                       f"<td>{html.escape(self.shown_value(d.name))}</td>"
+                       f"<td>{'set' if d.name in self.explicit else 'default'}</td></tr>"
+                       for d in self.parameters if self.visible(d.name))
+        return (f"<p><b>{html.escape(self.where())}</b> {html.escape(self.summary())}</p>"
+                "<table><tr><th>port</th><th>domain</th><th>description</th></tr>"
+                f"{ports}</table><table><tr><th>parameter</th><th>value</th><th></th></tr>"
+                f"{rows}</table>")
+
+    def shown_value(self, name):
+        """A parameter's value as a user writes it: in its default unit (``150 mm``)."""
+        declaration = self.declaration(name)
+        value = self.values[name]
+        if declaration.is_choice:
+            return str(value)
+        from ..units import si_factor
+
+        factor, offset = si_factor(declaration.unit, self.where(name))
+        numbers = [(x - offset) / factor for x in (value if declaration.is_vector else [value])]
+        text = ", ".join(f"{x:g}" for x in numbers)
+        text = f"[{text}]" if declaration.is_vector else text
+        return text if declaration.unit in ("1", "") else f"{text} {declaration.unit}"
 
     # ---- metadata -------------------------------------------------------------------------
     @classmethod
@@ -73,6 +113,9 @@ class Component:
 
     # ---- parameters ----------------------------------------------------------------------
     def set(self, name, value):
+        """Set a parameter (a value as in model files); ``None`` unsets it: the default comes
+        back and the parameter counts as not set, so that an option that hides it may be
+        chosen (and an initial value becomes a guess again)."""
         declaration = self.declaration(name)
         if declaration is None:
             names = [d.name for d in self.parameters]
@@ -81,6 +124,10 @@ class Component:
             valid = ", ".join(names) if names else "none"
             raise ParameterError(
                 f"{self.where()}: unknown parameter {name!r}{hint}; valid: {valid}")
+        if value is None:
+            self.values[name] = self._default(declaration)
+            self.explicit.discard(name)
+            return
         self.values[name] = declaration.parse(value, self.where(name))
         self.explicit.add(name)
 

@@ -10,13 +10,23 @@
     result["J1.w"]
 """
 
+from __future__ import annotations
+
+import html
 import math
 import numbers
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import InitializationError, ModelError
-from .network import Network, flatten
+from .network import FlatNetwork, Network, flatten
+
+if TYPE_CHECKING:
+    from ..compile.compiler import CompiledSystem
+    from ..compile.diagnostics import Diagnosis
+    from ..results import SimulationResult
 
 SIMULATION_DEFAULTS = {
     "stop_time": 10.0,
@@ -35,17 +45,39 @@ LOCAL_SOLVERS = ("backward_euler", "trapezoidal")
 
 
 class Model(Network):
-    def __init__(self, name="model"):
+    """A network of blocks with its simulation settings (``simulation``) and what to log
+    (``log``: "all" or a list of name patterns)."""
+
+    def __init__(self, name: str = "model"):
         super().__init__(name)
         self.simulation = dict(SIMULATION_DEFAULTS)
         self.log = "all"
         self._compiled = {}
 
+    def __repr__(self) -> str:
+        return (f"<Model {self.name!r}: {len(self.blocks)} blocks, "
+                f"{len(self.connections)} connections>")
+
+    def _repr_html_(self) -> str:
+        """The blocks (type and the parameters set), the connections and the settings."""
+        blocks = "".join(
+            f"<tr><td>{html.escape(name)}</td><td>{html.escape(block.type_name())}</td>"
+            f"<td>{html.escape(_set_parameters(block))}</td></tr>"
+            for name, block in self.blocks.items())
+        lines = "".join(f"<li>{html.escape(', '.join(line))}</li>" for line in self.connections)
+        settings = ", ".join(f"{key}: {value}" for key, value in self.simulation.items()
+                             if value is not None)
+        return (f"<p><b>Model {html.escape(self.name)}</b></p>"
+                "<table><tr><th>block</th><th>type</th><th>parameters set</th></tr>"
+                f"{blocks}</table><p>connections:</p><ul>{lines}</ul>"
+                f"<p>simulation: {html.escape(settings)}</p>")
+
     # ---- compiling -----------------------------------------------------------------------
-    def flatten(self):
+    def flatten(self) -> FlatNetwork:
+        """Leaf blocks by dotted path, conserving nodes and signal nets (see core/network.py)."""
         return flatten(self)
 
-    def compile(self, use_cache: bool = True) -> "CompiledSystem":
+    def compile(self, use_cache: bool = True) -> CompiledSystem:
         """Compile the equations (or fetch them from the cache); returns the CompiledSystem.
 
         A network that no simulation could solve (see ``diagnose``) raises a StructureError
@@ -59,7 +91,7 @@ class Model(Network):
             self._compiled[key] = compile_network(flat, use_cache=use_cache)
         return self._compiled[key]
 
-    def diagnose(self, flat: "FlatNetwork | None" = None) -> "Diagnosis":
+    def diagnose(self, flat: FlatNetwork | None = None) -> Diagnosis:
         """Unconnected ports and the under- or over-determined parts of the network, found
         without compiling (``Diagnosis.free_ports``, ``Diagnosis.problems``)."""
         from ..compile.diagnostics import diagnose
@@ -89,7 +121,8 @@ class Model(Network):
         }
 
     # ---- simulating ----------------------------------------------------------------------
-    def settings(self, **overrides):
+    def settings(self, **overrides: Any) -> dict:
+        """The simulation settings with ``overrides``, checked (unknown names, ranges)."""
         settings = dict(self.simulation)
         for key, value in overrides.items():
             if key not in SIMULATION_DEFAULTS:
@@ -102,7 +135,9 @@ class Model(Network):
             settings[key] = value
         return validate_settings(settings)
 
-    def simulate(self, log=None, progress=None, **overrides):
+    def simulate(self, log: str | Sequence[str] | None = None,
+                 progress: Callable[[float], None] | None = None,
+                 **overrides: Any) -> SimulationResult:
         """Simulate; keyword arguments override the simulation settings.
 
         ``log``: "all" or a list of name patterns; ``progress``: called with each recorded time.
@@ -160,6 +195,11 @@ class Model(Network):
             runtime.check_guards(runtime.t0, runtime.y, runtime.yp, recorder)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
                       settings["nonlinear_iterations"], settings["output_interval"])
+
+
+def _set_parameters(block):
+    explicit = sorted(getattr(block, "explicit", ()))
+    return ", ".join(f"{name}: {block.shown_value(name)}" for name in explicit)
 
 
 def output_grid(start, stop, interval):

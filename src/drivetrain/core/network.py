@@ -19,7 +19,7 @@ class Network:
         self.exposed = {}
 
     # ---- building ------------------------------------------------------------------------
-    def add(self, name, block_type, /, **values):
+    def add(self, name: str, block_type: "str | type | Network", /, **values) -> object:
         """Add a block; ``block_type`` is a type name, a Component class or a subsystem."""
         if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
             raise ModelError(f"{self.name}: block name {name!r} is not valid; use letters, digits "
@@ -37,7 +37,7 @@ class Network:
         self.blocks[name] = block
         return block
 
-    def connect(self, *ports):
+    def connect(self, *ports: str) -> None:
         """Join ports (``"block.PORT"``) into one node or signal net."""
         if len(ports) == 1 and isinstance(ports[0], (list, tuple)):
             ports = tuple(ports[0])
@@ -47,7 +47,7 @@ class Network:
             self._check_port(port)
         self.connections.append(tuple(ports))
 
-    def expose(self, port_name, *inner):
+    def expose(self, port_name: str, *inner: str) -> None:
         """Make inner ports available as this subsystem's port ``port_name``."""
         for port in inner:
             self._check_port(port, "exposed port")
@@ -86,8 +86,9 @@ class Network:
             network = block.definition if isinstance(block, SubsystemInstance) else None
         return block
 
-    def set(self, path, value):
-        """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files)."""
+    def set(self, path: str, value: object) -> None:
+        """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files); ``None``
+        unsets it (the default again, as if never set)."""
         if not isinstance(path, str) or "." not in path:
             raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {path!r}")
         block_path, parameter = path.rsplit(".", 1)

@@ -193,18 +193,20 @@ def finite(x):
 
 class Text:
     """A free-text parameter (a unit name, an expression, a file name); part of the structure,
-    like a choice.  ``check(value, where)`` may raise a ParameterError for an invalid text."""
+    like a choice.  ``check(value, where)`` may raise a ParameterError for an invalid text.
+    ``path``: the text names a file, which a model file gives relative to its own folder."""
 
     is_choice = True
     is_vector = False
     unit = None
     options = None
 
-    def __init__(self, name, default, description, *, check=None, visible=None):
+    def __init__(self, name, default, description, *, check=None, visible=None, path=False):
         self.name = name
         self.default = default
         self.description = description
         self.check = check
+        self.is_path = path
         self.visible = dict(visible or {})
 
     def parse(self, value, where):

@@ -9,8 +9,8 @@ written symmetrically, (F_out - F_C) * exp(-mu theta / 2) = (F_in - F_C) * exp(m
 that neither side is singled out when the equations are solved.
 """
 
+import logging
 import math
-import warnings
 
 import casadi as ca
 
@@ -18,6 +18,8 @@ from drivetrain.core import Choice, Param, rules
 
 V_BELT = {"belt_type": "v_belt"}
 MAX_TENSION = {"maximum_tension": "specify_maximum_tension"}
+
+LOG = logging.getLogger(__name__)  # a child of the "drivetrain" logger
 
 LOST = 1.0
 TAUT = 0.0
@@ -92,7 +94,7 @@ def capstan_residual(out_tension, in_tension, centrifugal, mu, theta):
 def add_tension_watch(b, tensions, what):
     """With the warning option chosen: a mode ``tension_lost`` (0: both ends in tension, 1: an
     end has lost it) switched when a tension crosses zero; the switch is recorded as an event
-    and warned about (``warnings.warn``) by ``tension_transition``."""
+    and logged as a warning (``drivetrain`` logger) by ``tension_transition``."""
     mode = b.mode("tension_lost", initial=TAUT, labels={0: "in tension", 1: "tension lost"})
     for end, tension in tensions.items():
         b.zero_crossing(tension, f"{what} end {end} tension")
@@ -109,6 +111,6 @@ def tension_transition(component, state, names, what):
         return None
     if new == LOST:
         ends = " and ".join(slack)
-        warnings.warn(f"{component.where()}: {what} end {ends} lost tension at t = {state.t:.6g} s",
-                      UserWarning, stacklevel=2)
+        LOG.warning("%s: %s end %s lost tension at t = %.6g s", component.where(), what, ends,
+                    state.t)
     return {"tension_lost": new}

@@ -26,8 +26,8 @@ class TimeTable(Component):
     and out = values[0] before time[0], values[-1] after time[-1] (the ends are held).  Every
     breakpoint up to the stop time is a time event.
 
-    Instead of ``time`` and ``values``, ``file`` may name a CSV file (relative to the working
-    directory) with two columns, time in s and value; an optional header row, blank lines and
+    Instead of ``time`` and ``values``, ``file`` may name a CSV file (in a model file relative
+    to the model file's folder, in Python relative to the working directory) with two columns, time in s and value; an optional header row, blank lines and
     lines starting with '#' are skipped.  ``unit`` is the unit of the values and of the output,
     converted to SI on the way out.  Times must be strictly increasing.
     """
@@ -39,7 +39,7 @@ class TimeTable(Component):
         Param("values", [0.0, 1.0], "1", "Values", size="any"),
         Choice("interpolation", ("linear", "zero_order_hold"), "Interpolation method"),
         Text("file", "", "CSV file with two columns, time (s) and value, instead of time and "
-             "values (empty: use time and values)", check=_check_file),
+             "values (empty: use time and values)", check=_check_file, path=True),
         unit_parameter("Unit of the values and of the output"),
     )
 
