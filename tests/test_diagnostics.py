@@ -143,8 +143,31 @@ def test_free_port_is_named_when_the_start_is_singular():
     model.connect("J.I", "clutch.B")
     model.connect("pressure.out", "clutch.P")
     assert model.check()["unconnected_ports"] == ["clutch.F"]
-    with pytest.raises(dt.InitializationError, match=r"clutch\.F is not connected to anything"):
+    with pytest.raises(dt.InitializationError) as caught:
         model.simulate(stop_time=0.1)
+    message = str(caught.value)
+    assert "at the start: clutch.F is not connected to anything; " in message
+    assert "the speed of node [clutch.F] is not determined (blocks involved: clutch)" in message
+
+
+def test_a_singular_start_without_free_ports_names_the_node():
+    # two open clutches in series: nothing fixes the speed of the massless node between them
+    model = dt.Model("open")
+    model.add("J1", "Inertia", initial_velocity=10)
+    model.add("J2", "Inertia")
+    model.add("pressure", "Constant", value=0, unit="Pa")
+    for name in ("c1", "c2"):
+        model.add(name, "DiskFrictionClutch")
+        model.connect("pressure.out", f"{name}.P")
+    model.connect("J1.I", "c1.B")
+    model.connect("c1.F", "c2.B")
+    model.connect("c2.F", "J2.I")
+    assert model.check()["unconnected_ports"] == []
+    with pytest.raises(dt.InitializationError) as caught:
+        model.simulate(stop_time=0.1)
+    message = str(caught.value)
+    assert "at the start: the speed of node [c1.F, c2.B] is not determined" in message
+    assert "not connected" not in message
 
 
 def _long_chain(count):

@@ -47,7 +47,9 @@ class Part:
         if self.kind == "under":
             verb = "is" if len(self.unknowns) == 1 else "are"
             return f"{_and(self.unknowns)} {verb} not determined (blocks involved: {blocks})"
-        return (f"the blocks {blocks} impose more conditions than there are unknowns "
+        who = f"the blocks {blocks} impose" if len(self.blocks) > 1 else \
+            f"the block {blocks} imposes"
+        return (f"{who} more conditions than there are unknowns "
                 f"(redundant: {', '.join(self.redundant)})")
 
     def hint(self):
@@ -100,7 +102,18 @@ class Diagnosis:
 
 def diagnose(flat):
     """Free ports and under-/over-determined parts of a flat network (a ``Diagnosis``)."""
-    incidence = _Incidence(flat)
+    return _diagnosis(_NetworkIncidence(flat))
+
+
+def diagnose_state(flat, compiled, matrix):
+    """The parts of the compiled equations that are singular at one state: ``matrix`` is their
+    index-1 Jacobian there (sparse), whose exact zeros (a clutch without pressure transmits
+    no torque, whatever its slip) can leave a speed undetermined that the structure alone
+    fixes."""
+    return _diagnosis(_NumericIncidence(flat, compiled, matrix))
+
+
+def _diagnosis(incidence):
     parts = _dulmage_mendelsohn(incidence)
     return Diagnosis(tuple(sorted(incidence.free_ports)), tuple(parts))
 
@@ -158,7 +171,7 @@ def _pattern(component):
 
 # ---- the incidence of the whole network ---------------------------------------------------
 class _Incidence:
-    """Equations (rows) and unknowns (columns) of the flat network, with what each one is."""
+    """Equations (rows) and unknowns (columns), with what each one is in a user's words."""
 
     def __init__(self, flat):
         self.unknowns = []       # (description, block or None, node index or None)
@@ -168,21 +181,44 @@ class _Incidence:
         self.node_labels = []
         self.free_ports = []
         self.node_free = []      # the free port of each node, or None
-        column_of = {}           # (path, key) or ("node", i, ...) -> column
-        for index, (domain, members) in enumerate(flat.nodes):
-            label = "node [" + ", ".join(f"{a}.{b}" for a, b in members) + "]"
-            self.node_labels.append(label)
+        for domain, members in flat.nodes:
+            self.node_labels.append("node [" + ", ".join(f"{a}.{b}" for a, b in members) + "]")
             free = f"{members[0][0]}.{members[0][1]}" if len(members) == 1 else None
             self.node_free.append(free)
             if free:
                 self.free_ports.append(free)
-            speed = "speed" if domain.across == "w" else "velocity"
-            across = self._unknown(f"the {speed} of {label}", None, index)
+
+    def _unknown(self, description, block, node):
+        self.unknowns.append((description, block, node))
+        return len(self.unknowns) - 1
+
+    def _equation(self, columns, block, label):
+        self.rows.append(columns)
+        self.row_blocks.append(block)
+        self.row_labels.append(label)
+
+
+def _speed(domain, node_label):
+    return f"the {'speed' if domain.across == 'w' else 'velocity'} of {node_label}"
+
+
+def _through(domain, path, port):
+    return f"the {'torque' if domain.through == 't' else 'force'} at {path}.{port}"
+
+
+class _NetworkIncidence(_Incidence):
+    """The structure of the network's equations, from the blocks' patterns and the nodes."""
+
+    def __init__(self, flat):
+        super().__init__(flat)
+        column_of = {}           # (path, key) -> column
+        for index, (domain, members) in enumerate(flat.nodes):
+            label = self.node_labels[index]
+            across = self._unknown(_speed(domain, label), None, index)
             throughs = []
             for path, port in members:
                 column_of[(path, ("port", port, "across"))] = across
-                name = "torque" if domain.through == "t" else "force"
-                column = self._unknown(f"the {name} at {path}.{port}", path, index)
+                column = self._unknown(_through(domain, path, port), path, index)
                 column_of[(path, ("port", port, "through"))] = column
                 throughs.append(column)
             self._equation(throughs, None, label)
@@ -198,14 +234,32 @@ class _Incidence:
                 self._equation([column_of[(path, key)] for key in keys], path,
                                f"{path} ({label or 'equation'})")
 
-    def _unknown(self, description, block, node):
-        self.unknowns.append((description, block, node))
-        return len(self.unknowns) - 1
 
-    def _equation(self, columns, block, label):
-        self.rows.append(columns)
-        self.row_blocks.append(block)
-        self.row_labels.append(label)
+class _NumericIncidence(_Incidence):
+    """The compiled equations at one state: the entries of their index-1 Jacobian (dF/dz for
+    algebraic unknowns z, dF/dx' for differential ones x) that are not exactly zero there."""
+
+    def __init__(self, flat, compiled, matrix):
+        from .structure import _owner
+
+        super().__init__(flat)
+        nodes = {}
+        for index, (domain, members) in enumerate(flat.nodes):
+            first = f"{members[0][0]}.{members[0][1]}"
+            nodes[f"{first}.{domain.across}"] = (_speed(domain, self.node_labels[index]), None,
+                                                 index)
+            for path, port in members:
+                nodes[f"{path}.{port}.{domain.through}"] = (_through(domain, path, port), path,
+                                                            index)
+        for name in compiled.slot_names:
+            self.unknowns.append(nodes.get(name) or (name, _owner(name), None))
+        matrix = matrix.tocsr()
+        matrix.eliminate_zeros()
+        for r, (path, label) in enumerate(compiled.equation_labels):
+            columns = matrix.indices[matrix.indptr[r]:matrix.indptr[r + 1]].tolist()
+            block = None if path in ("node", "energy") else path
+            self._equation(columns, block, label if path == "node" else
+                           f"{path} ({label or 'equation'})")
 
 
 # ---- Dulmage-Mendelsohn ---------------------------------------------------------------------

@@ -154,14 +154,7 @@ class Model(Network):
             self._run(runtime, recorder, flat, settings)
         except InitializationError as problem:
             if not recorder.times:  # no consistent start: nothing to keep
-                free = self.diagnose(flat).free_ports
-                if not free:
-                    raise
-                several = len(free) > 1
-                raise InitializationError(
-                    f"{problem}; note that {', '.join(free)} {'are' if several else 'is'} not "
-                    "connected to anything, which often leaves the speed of a node without "
-                    "inertia undetermined") from None
+                raise _named_start_problem(problem, runtime, flat) from None
             # no consistent state after an event: the run stops there, keeping what it computed
             raise runtime.failure(f"simulation of {self.name!r} stopped: {problem}",
                                   recorder) from None
@@ -195,6 +188,18 @@ class Model(Network):
             runtime.check_guards(runtime.t0, runtime.y, runtime.yp, recorder)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
                       settings["nonlinear_iterations"], settings["output_interval"])
+
+
+def _named_start_problem(problem, runtime, flat):
+    """An initialisation failure, with the parts of the network that are singular at the start
+    state named (and the free ports among them), when the equations are singular there."""
+    from ..compile.diagnostics import diagnose_state
+
+    matrix = runtime._index1_matrix(runtime.t0, runtime.y, runtime.yp)
+    diagnosis = diagnose_state(flat, runtime.compiled, matrix)
+    if not diagnosis.parts:
+        return problem
+    return InitializationError(f"{problem}; at the start: " + "; ".join(diagnosis.problems))
 
 
 def _set_parameters(block):
