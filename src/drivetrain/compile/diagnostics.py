@@ -32,14 +32,17 @@ class Part:
     """An under- or over-determined part of the network.
 
     ``unknowns`` says in words which quantities are involved, ``blocks`` the blocks whose
-    equations or variables take part, ``free_ports`` the unconnected ports among them and
-    ``redundant`` (over-determined parts only) the equations no unknown is left for."""
+    equations or variables take part (and those at its nodes), ``free_ports`` the unconnected
+    ports among them, ``redundant`` (over-determined parts only) the equations no unknown is
+    left for, and ``at_state`` whether the part is singular only at one state (with the values
+    the equations have there) rather than by the network's structure."""
 
     kind: str                # "under" or "over"
     unknowns: tuple
     blocks: tuple
     free_ports: tuple
     redundant: tuple = ()
+    at_state: bool = False
 
     def clause(self):
         """What is wrong, in words (without the free ports, which ``Diagnosis`` names once)."""
@@ -55,6 +58,9 @@ class Part:
     def hint(self):
         if self.free_ports:
             return "connect the free port" + ("s" if len(self.free_ports) > 1 else "")
+        if self.at_state:
+            return ("nothing the blocks do in this state fixes it, e.g. a disengaged clutch "
+                    "beside a node without inertia; add inertia there or start engaged")
         if self.kind == "under" and any(u.startswith("the torque at") or
                                         u.startswith("the force at") for u in self.unknowns):
             return ("two ideal constraints fixing the same motion leave the torque (force) "
@@ -115,6 +121,10 @@ def diagnose_state(flat, compiled, matrix):
 
 def _diagnosis(incidence):
     parts = _dulmage_mendelsohn(incidence)
+    if incidence.at_state and any(part.kind == "under" for part in parts):
+        # a square system singular at a state: its over-determined part only mirrors the
+        # under-determined one; the undetermined speeds are what a user can act on
+        parts = [part for part in parts if part.kind == "under"]
     return Diagnosis(tuple(sorted(incidence.free_ports)), tuple(parts))
 
 
@@ -181,7 +191,10 @@ class _Incidence:
         self.node_labels = []
         self.free_ports = []
         self.node_free = []      # the free port of each node, or None
+        self.node_blocks = []    # the blocks at each node
+        self.at_state = False    # True: the incidence of the equations at one state
         for domain, members in flat.nodes:
+            self.node_blocks.append({path for path, _ in members})
             self.node_labels.append("node [" + ", ".join(f"{a}.{b}" for a, b in members) + "]")
             free = f"{members[0][0]}.{members[0][1]}" if len(members) == 1 else None
             self.node_free.append(free)
@@ -243,6 +256,7 @@ class _NumericIncidence(_Incidence):
         from .structure import _owner
 
         super().__init__(flat)
+        self.at_state = True
         nodes = {}
         for index, (domain, members) in enumerate(flat.nodes):
             first = f"{members[0][0]}.{members[0][1]}"
@@ -327,7 +341,10 @@ def _part(incidence, kind, seeds, rows, cols):
     blocks = {incidence.row_blocks[r] for r in rows} | {unknowns[c][1] for c in cols}
     nodes = {unknowns[c][2] for c in cols} | {unknowns[c][2] for r in rows
                                               for c in incidence.rows[r]}
-    free = _first(sorted({incidence.node_free[n] for n in nodes if n is not None} - {None}))
+    nodes.discard(None)
+    free = _first(sorted({incidence.node_free[n] for n in nodes} - {None}))
+    for node in nodes:
+        blocks |= incidence.node_blocks[node]
     blocks |= {port.rsplit(".", 1)[0] for port in free}
     if kind == "under":
         # which unknown a matching leaves out is arbitrary: name the node speeds of the part
@@ -338,7 +355,7 @@ def _part(incidence, kind, seeds, rows, cols):
     else:
         what = ()
         redundant = _first(sorted(incidence.row_labels[r] for r in seeds))
-    return Part(kind, what, _first(sorted(blocks - {None})), free, redundant)
+    return Part(kind, what, _first(sorted(blocks - {None})), free, redundant, incidence.at_state)
 
 
 def _first(items, count=8):
