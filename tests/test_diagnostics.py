@@ -81,14 +81,20 @@ def test_run_stops_before_compiling(monkeypatch):
         _source_chain().simulate(stop_time=0.1)
 
 
-def test_two_torque_sources_on_a_massless_node_leave_its_speed_free():
+def _two_sources(source_type, unit):
+    """Sources a and b of one type, commanded by constants, their C ports grounded."""
     model = dt.Model("sources")
     model.add("ground", "MechanicalRotationalReference")
     for name in ("a", "b"):
-        model.add(f"{name}_command", "Constant", value=1, unit="N*m")
-        model.add(name, "IdealTorqueSource")
+        model.add(f"{name}_command", "Constant", value=1, unit=unit)
+        model.add(name, source_type)
         model.connect(f"{name}_command.out", f"{name}.S")
         model.connect(f"{name}.C", "ground.W")
+    return model
+
+
+def test_two_torque_sources_on_a_massless_node_leave_its_speed_free():
+    model = _two_sources("IdealTorqueSource", "N*m")
     model.connect("a.R", "b.R")
     diagnosis = model.diagnose()
     assert diagnosis.free_ports == ()
@@ -101,15 +107,9 @@ def test_two_torque_sources_on_a_massless_node_leave_its_speed_free():
 
 
 def test_two_velocity_sources_in_parallel_are_over_determined():
-    model = dt.Model("velocities")
-    model.add("ground", "MechanicalRotationalReference")
+    model = _two_sources("IdealAngularVelocitySource", "rad/s")
     model.add("J", "Inertia")
-    for name in ("a", "b"):
-        model.add(f"{name}_command", "Constant", value=1, unit="rad/s")
-        model.add(name, "IdealAngularVelocitySource")
-        model.connect(f"{name}_command.out", f"{name}.S")
-        model.connect(f"{name}.C", "ground.W")
-        model.connect(f"{name}.R", "J.I")
+    model.connect("a.R", "b.R", "J.I")
     diagnosis = model.diagnose()
     over = [part for part in diagnosis.parts if part.kind == "over"]
     assert len(over) == 1 and {"a", "b"} <= set(over[0].blocks)
@@ -207,3 +207,21 @@ def test_a_problem_deep_in_a_large_model_is_named():
     assert sorted(part.kind for part in parts) == ["over", "under"]
     for part in parts:  # the part, not the whole chain
         assert "speed" in part.blocks and "ground" in part.blocks and len(part.blocks) <= 8
+
+
+def test_an_unjoined_port_of_a_composite_block_is_named_as_written():
+    model = dt.Model("sync")
+    model.add("ground", "MechanicalRotationalReference")
+    model.add("sync", "DoubleSidedSynchronizer")
+    model.add("push", "Constant", value=0, unit="N")
+    model.add("shift", "IdealForceSource")
+    model.add("frame", "MechanicalTranslationalReference")
+    model.connect("push.out", "shift.S")
+    model.connect("shift.C", "frame.V")
+    model.connect("shift.R", "sync.S")
+    for port in ("HA", "HB"):
+        model.add(f"J{port}", "Inertia")
+        model.connect(f"J{port}.I", f"sync.{port}")
+    # sync.R (the output shaft) is left out: its inner ports meet only each other
+    free = model.diagnose().free_ports
+    assert "sync.R" in free and not [port for port in free if port.startswith("sync.R.")]

@@ -63,6 +63,9 @@ def test_short_reprs_and_html():
     assert repr(block) == "<DiskFrictionClutch block 'clutch': effective_torque_radius=150 mm>"
     assert "effective_torque_radius" in block._repr_html_() and "<td>set</td>" in \
         block._repr_html_()
+    outer = dt.Model("outer")
+    outer.add("spinner", model)
+    assert repr(outer.blocks["spinner"]) == "<subsystem 'decay' block 'spinner': 3 blocks, ports none>"
     result = model.simulate(stop_time=1.0, output_interval=0.1)
     assert repr(result) == f"<SimulationResult t = 0 to 1 s, 11 rows, {len(result.names)} variables, 0 events>"
     table = result._repr_html_()

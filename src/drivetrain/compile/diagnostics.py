@@ -193,11 +193,15 @@ class _Incidence:
         self.node_free = []      # the free port of each node, or None
         self.node_blocks = []    # the blocks at each node
         self.at_state = False    # True: the incidence of the equations at one state
+        exposures = {}           # leaf port -> the ports of composites and subsystems on it
+        for name, ends in flat.exposed.items():
+            for end in ends:
+                exposures.setdefault(end, []).append(name)
         for domain, members in flat.nodes:
             self.node_blocks.append({path for path, _ in members})
             self.node_labels.append("node [" + ", ".join(f"{a}.{b}" for a, b in members) + "]")
-            free = f"{members[0][0]}.{members[0][1]}" if len(members) == 1 else None
-            self.node_free.append(free)
+            self.node_free.append(_free_port(members, exposures))
+            free = self.node_free[-1]
             if free:
                 self.free_ports.append(free)
 
@@ -209,6 +213,18 @@ class _Incidence:
         self.rows.append(columns)
         self.row_blocks.append(block)
         self.row_labels.append(label)
+
+
+def _free_port(members, exposures):
+    """The port connected to nothing, if the node ``members`` is one: a leaf's port alone at
+    its node, or the port of a composite block or subsystem that nothing outside it joins
+    (named as the user wrote it: ``sync.R``, not the inner ``sync.cone.R``)."""
+    names = {name for member in members for name in exposures.get(member, ())}
+    unjoined = [name for name in names
+                if all(path.startswith(name.rsplit(".", 1)[0] + ".") for path, _ in members)]
+    if unjoined:
+        return min(unjoined, key=lambda name: (name.count("."), name))  # the outermost
+    return f"{members[0][0]}.{members[0][1]}" if len(members) == 1 else None
 
 
 def _speed(domain, node_label):

@@ -108,6 +108,11 @@ class SubsystemInstance:
     def type_name(self):
         return self.definition.name
 
+    def __repr__(self):
+        ports = ", ".join(self.definition.exposed) or "none"
+        return (f"<subsystem {self.type_name()!r} block {self.name!r}: "
+                f"{len(self.definition.blocks)} blocks, ports {ports}>")
+
 
 def copy_network(network):
     import copy
