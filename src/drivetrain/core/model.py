@@ -53,6 +53,7 @@ class Model(Network):
         self.simulation = dict(SIMULATION_DEFAULTS)
         self.log = "all"
         self._compiled = {}
+        self._diagnoses = {}     # structure key -> Diagnosis
 
     def __repr__(self) -> str:
         return (f"<Model {self.name!r}: {len(self.blocks)} blocks, "
@@ -87,9 +88,14 @@ class Model(Network):
         flat = self.flatten()
         key = structure_key(flat)
         if key not in self._compiled:
-            self.diagnose(flat).raise_if_unsolvable()
+            self._diagnosis(flat, key).raise_if_unsolvable()
             self._compiled[key] = compile_network(flat, use_cache=use_cache)
         return self._compiled[key]
+
+    def _diagnosis(self, flat, key):
+        if key not in self._diagnoses:
+            self._diagnoses[key] = self.diagnose(flat)
+        return self._diagnoses[key]
 
     def diagnose(self, flat: FlatNetwork | None = None) -> Diagnosis:
         """Unconnected ports and the under- or over-determined parts of the network, found
@@ -103,8 +109,10 @@ class Model(Network):
 
         Raises a StructureError when the network cannot be solved; ``unconnected_ports`` lists
         the conserving ports connected to nothing (free ends: often a forgotten connection)."""
+        from ..compile.compiler import structure_key
+
         flat = self.flatten()
-        free = list(self.diagnose(flat).free_ports)
+        free = list(self._diagnosis(flat, structure_key(flat)).free_ports)
         compiled = self.compile()
         return {
             "blocks": len(flat.leaves),
