@@ -27,8 +27,9 @@ class TimeTable(Component):
     breakpoint up to the stop time is a time event.
 
     Instead of ``time`` and ``values``, ``file`` may name a CSV file (in a model file relative
-    to the model file's folder, in Python relative to the working directory) with two columns, time in s and value; an optional header row, blank lines and
-    lines starting with '#' are skipped.  ``unit`` is the unit of the values and of the output,
+    to the model file's folder, in Python relative to the working directory) with two
+    columns, time in s and value; an optional header row, blank lines and lines starting with
+    '#' are skipped.  ``unit`` is the unit of the values and of the output,
     converted to SI on the way out.  Times must be strictly increasing.
     """
 
