@@ -168,6 +168,17 @@ def test_quantity_carries_the_unit():
         result.quantity("J.ww")
 
 
+def test_a_source_in_rpm_gives_a_column_in_rad_per_s():
+    model = dt.Model("speed")
+    model.add("c", "Constant", value=1000, unit="rpm")
+    model.add("g", "Gain", gain=1)
+    model.connect("c.out", "g.in")
+    result = model.simulate(stop_time=0.1)
+    assert result["c.out"][0] == pytest.approx(1000 * math.pi / 30)
+    assert result.units["c.out"] == "rad/s"
+    assert result.quantity("c.out").to("rpm").magnitude[0] == pytest.approx(1000.0)
+
+
 # ---- round-off -------------------------------------------------------------------------------
 def test_round_off_noise_becomes_exact_zero():
     values = np.array([[40.0, 1e-60, 1.0],

@@ -48,8 +48,12 @@ class SimulationResult:
 
     def __init__(self, time, names, units, values, events, stats, energy=None, modes=None):
         self.time = np.asarray(time, dtype=float)
+        from .units import si_unit
+
         self.names = list(names)
-        self.units = dict(zip(names, units))
+        # the values are SI; a signal source's column is labelled with the SI unit of its
+        # parameter's unit (a Constant in rpm gives rad/s)
+        self.units = {name: si_unit(unit) for name, unit in zip(names, units)}
         self._values = without_round_off(values)  # 2-D array, one column per name
         self._column = {name: i for i, name in enumerate(names)}
         self.events: list[Event] = list(events)

@@ -61,6 +61,20 @@ def _si_factor(unit_text, where):
     return factor, offset
 
 
+def si_unit(unit_text):
+    """The SI unit that numbers converted from ``unit_text`` are in: ``unit_text`` itself when
+    it is SI already (``N*m``, ``rad/s``), else the SI unit of its dimension (``rpm`` ->
+    ``rad/s``, ``mm`` -> ``m``, ``bar`` -> ``Pa``, ``deg`` -> ``rad``, ``percent`` -> ``1``)."""
+    factor, offset = si_factor(unit_text)
+    if factor == 1.0 and offset == 0.0:
+        return unit_text
+    base = registry().Quantity(1.0, _unit(unit_text.strip())).to_base_units().units
+    for name in ("N", "N*m", "W", "Pa"):  # the names engineers use for these dimensions
+        if base.dimensionality == _unit(name).dimensionality:
+            return name
+    return f"{base:~C}".replace("**", "^") or "1"
+
+
 def same_dimension(unit_a, unit_b, where="unit"):
     return parse_unit(unit_a, where).dimensionality == parse_unit(unit_b, where).dimensionality
 
