@@ -1,4 +1,5 @@
-"""Structural diagnostics that name blocks and ports, found before anything is compiled.
+"""Diagnostics that name blocks and ports: a network's structure, before anything is compiled,
+and the compiled equations at a state where they are singular.
 
 ``diagnose(flat)`` looks at a flat network (see ``core/network.py``) and finds
 
@@ -20,6 +21,11 @@ The incidence is assembled from one pattern per block *kind* (type, options and 
 the block's equations are written once on fresh symbols and recorded as which of its own
 unknowns and port variables each equation contains.  The work is linear in the size of the
 network, so a model of 20,000 blocks is checked in a few seconds.
+
+``diagnose_state(flat, compiled, matrix)`` decomposes the compiled equations the same way, with
+the entries of their Jacobian that are exactly zero at one state left out: a disengaged clutch
+transmits no torque whatever its slip, so the speed of a node between two open clutches is
+fixed by the structure but not at that state.
 """
 
 import dataclasses
@@ -140,6 +146,8 @@ class _Pattern:
     variables (states and algebraic variables)."""
 
     def __init__(self, component):
+        import casadi as ca
+
         from ..core.builder import Builder, PortHandle
         from .symbolic import SymbolicSystem
 
@@ -165,8 +173,6 @@ class _Pattern:
         base_of = {v.name: v.base for v in system.variables}
         self.equations = []
         for expr, _, label in system.equations:
-            import casadi as ca
-
             found = {keys[base_of[s.name()]] for s in ca.symvar(expr) if s.name() in base_of}
             self.equations.append((label, sorted(found)))
         self.own = sorted({key for key in keys.values() if key[0] == "own"})
@@ -282,7 +288,10 @@ class _NumericIncidence(_Incidence):
                 nodes[f"{path}.{port}.{domain.through}"] = (_through(domain, path, port), path,
                                                             index)
         for name in compiled.slot_names:
-            self.unknowns.append(nodes.get(name) or (name, _owner(name), None))
+            base = name
+            while base.startswith("der(") and base.endswith(")"):  # a dummy derivative
+                base = base[len("der("):-1]
+            self.unknowns.append(nodes.get(name) or (name, _owner(base), None))
         matrix = matrix.tocsr()
         matrix.eliminate_zeros()
         for r, (path, label) in enumerate(compiled.equation_labels):
@@ -358,10 +367,11 @@ def _part(incidence, kind, seeds, rows, cols):
     nodes = {unknowns[c][2] for c in cols} | {unknowns[c][2] for r in rows
                                               for c in incidence.rows[r]}
     nodes.discard(None)
-    free = _first(sorted({incidence.node_free[n] for n in nodes} - {None}))
+    free = sorted({incidence.node_free[n] for n in nodes} - {None})
     for node in nodes:
         blocks |= incidence.node_blocks[node]
     blocks |= {port.rsplit(".", 1)[0] for port in free}
+    blocks = {block for block in blocks if block and not block.startswith("~")}  # bookkeeping
     if kind == "under":
         # which unknown a matching leaves out is arbitrary: name the node speeds of the part
         # (what a user can act on), else the unknowns left out
@@ -371,7 +381,7 @@ def _part(incidence, kind, seeds, rows, cols):
     else:
         what = ()
         redundant = _first(sorted(incidence.row_labels[r] for r in seeds))
-    return Part(kind, what, _first(sorted(blocks - {None})), free, redundant, incidence.at_state)
+    return Part(kind, what, _first(sorted(blocks)), _first(free), redundant, incidence.at_state)
 
 
 def _first(items, count=8):
