@@ -12,12 +12,13 @@ from drivetrain.compile import compiler
 from drivetrain.compile.diagnostics import diagnose
 
 EXAMPLES = pathlib.Path(dt.__file__).parent / "examples"
-FIVE = ["sdl_simple_clutch", "sdl_simple_gear", "sdl_backlash", "sdl_hydraulic_clutch",
-        "sdl_variable_gear"]
+# five small examples and two with composite blocks (synchronizer, tires)
+EXAMPLE_NAMES = ["sdl_simple_clutch", "sdl_simple_gear", "sdl_backlash", "sdl_hydraulic_clutch",
+                 "sdl_variable_gear", "sdl_manual_transmission", "sdl_vehicle"]
 
 
 def _variants():
-    for name in FIVE:
+    for name in EXAMPLE_NAMES:
         document = yaml.safe_load((EXAMPLES / f"{name}.yaml").read_text(encoding="utf-8"))
         for index, line in enumerate(document["connections"]):
             yield pytest.param(name, index, id=f"{name}-{index}")
@@ -44,9 +45,12 @@ def test_check_names_every_forgotten_connection(tmp_path, name, index):
 
 
 def test_the_intact_examples_have_no_problems():
-    for name in FIVE:
+    # the free ends of the examples: the axles of wheels that nothing drives
+    free_axles = {"sdl_manual_transmission": ("front.A",),
+                  "sdl_vehicle": ("front_left.A", "front_right.A")}
+    for name in EXAMPLE_NAMES:
         diagnosis = dt.load(str(EXAMPLES / f"{name}.yaml")).diagnose()
-        assert diagnosis.parts == () and diagnosis.free_ports == ()
+        assert diagnosis.parts == () and diagnosis.free_ports == free_axles.get(name, ())
 
 
 def _source_chain():
