@@ -149,6 +149,9 @@ class Model(Network):
         """Simulate; keyword arguments override the simulation settings.
 
         ``log``: "all" or a list of name patterns; ``progress``: called with each recorded time.
+        A network that cannot be solved raises a StructureError naming its blocks and ports
+        before anything is compiled; a start that cannot be made consistent raises an
+        InitializationError that names the undetermined part where the equations are singular.
         """
         from ..results import Recorder
         from ..solve.runtime import Runtime

@@ -19,7 +19,8 @@ class Network:
         self.exposed = {}
 
     # ---- building ------------------------------------------------------------------------
-    def add(self, name: str, block_type: "str | type | Network", /, **values) -> object:
+    def add(self, name: str, block_type: "str | type[Component] | Network", /,
+            **values) -> "Component | SubsystemInstance":
         """Add a block; ``block_type`` is a type name, a Component class or a subsystem."""
         if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
             raise ModelError(f"{self.name}: block name {name!r} is not valid; use letters, digits "
