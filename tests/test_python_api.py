@@ -65,9 +65,11 @@ def test_short_reprs_and_html():
         block._repr_html_()
     outer = dt.Model("outer")
     outer.add("spinner", model)
-    assert repr(outer.blocks["spinner"]) == "<subsystem 'decay' block 'spinner': 3 blocks, ports none>"
+    assert repr(outer.blocks["spinner"]) == \
+        "<subsystem 'decay' block 'spinner': 3 blocks, ports none>"
     result = model.simulate(stop_time=1.0, output_interval=0.1)
-    assert repr(result) == f"<SimulationResult t = 0 to 1 s, 11 rows, {len(result.names)} variables, 0 events>"
+    count = len(result.names)
+    assert repr(result) == f"<SimulationResult t = 0 to 1 s, 11 rows, {count} variables, 0 events>"
     table = result._repr_html_()
     assert "J.w" in table and "rad/s" in table and f"{10 * math.exp(-0.25):.6g}" in table
 
