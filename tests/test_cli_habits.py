@@ -159,3 +159,10 @@ def test_check_warns_of_unconnected_ports(tmp_path, capsys):
     err = capsys.readouterr().err.splitlines()
     assert err == [f"{model}: warning: free.C is not connected to anything (a free end "
                    "carries no torque or force)"]
+
+
+def test_examples_plot_before_the_name(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["examples", "--plot", "inertia1.w", "First", "--out", "first.csv"]) == 0
+    assert (tmp_path / "first.png").stat().st_size > 1000
+    assert "First" in capsys.readouterr().out

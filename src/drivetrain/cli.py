@@ -129,7 +129,7 @@ def build_parser():
     examples.add_argument("--out", metavar="FILE", help="save the results (csv, parquet or mat)")
     examples.add_argument("--format", choices=FORMATS, help="format of --out")
     examples.add_argument("--plot", nargs="+", action="extend", metavar="VAR",
-                          help="plot variables to <out stem>.png")
+                          help="plot variables to <out stem>.png (may come before NAME)")
     examples.set_defaults(handler=command_examples, stop_time=None, solver=None, log=None,
                           output_interval=None, assignments=[])
     return parser
@@ -705,6 +705,10 @@ def command_update(args):
 def command_examples(args):
     from . import examples
 
+    if not args.name and args.plot:  # `examples --plot J.w NAME`: a variable has a dot
+        names = [name for name in args.plot if "." not in name]
+        args.name = names[0] if len(names) == 1 else None
+        args.plot = [name for name in args.plot if name != args.name] or None
     if args.list and args.name:
         raise UsageError("give either --list or an example NAME, not both")
     if not args.name:
