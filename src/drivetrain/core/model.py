@@ -206,7 +206,10 @@ def _named_start_problem(problem, runtime, flat):
     state named (and the free ports among them), when the equations are singular there."""
     from ..compile.diagnostics import diagnose_state
 
-    matrix = runtime._index1_matrix(runtime.t0, runtime.y, runtime.yp)
+    try:
+        matrix = runtime._index1_matrix(runtime.t0, runtime.y, runtime.yp)
+    except (ArithmeticError, ValueError, RuntimeError):  # not evaluable there: say what we know
+        return problem
     diagnosis = diagnose_state(flat, runtime.compiled, matrix)
     if not diagnosis.parts:
         return problem
