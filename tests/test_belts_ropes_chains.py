@@ -12,8 +12,9 @@ chain becomes taut), the steady taut stretch, events.  All: tension faults stopp
 with partial results, tension warnings, defaults, visibility and every validation rule.
 """
 
+import logging
 import math
-import warnings
+import re
 
 import numpy as np
 import pytest
@@ -200,7 +201,7 @@ def test_belt_pulley_maximum_tension_stops_the_run_with_partial_results(solver):
     assert len(partial.time) > 100                      # the rows before the failure
 
 
-def test_belt_pulley_tension_warning():
+def test_belt_pulley_tension_warning(caplog):
     model = held_belt(tail=10.0, tension_warning="warn_if_either_belt_end_loses_tension")
     model.add("ramp", "Ramp", slope=20.0, unit="N")  # tail tension 10 - 20 t: zero at 0.5 s
     model.add("extra", "IdealForceSource")
@@ -209,13 +210,16 @@ def test_belt_pulley_tension_warning():
     model.connect("extra.C", "t0.V")
     # end B is held, so its tension is e^(f theta) times A's: both reach zero together
     lost = r"BeltPulley block 'p'.*end A and B lost tension at t = 0\.5"
-    with pytest.warns(UserWarning, match=lost):
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         result = model.simulate(stop_time=1.0)
-    times = [t for t, block, what in result.events if block == "p" and "tension lost" in what]
+    assert [r.levelname for r in caplog.records] == ["WARNING"]
+    assert re.match(lost, caplog.records[0].getMessage())
+    caplog.clear()
+    times = [e.time for e in result.events if e.block == "p" and "tension lost" in e.change]
     assert times == [pytest.approx(0.5, abs=1e-6)]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         held_belt().simulate(stop_time=0.1)   # default: no check, no warning
+    assert caplog.records == []
 
 
 # ---- Belt Drive --------------------------------------------------------------------------
@@ -419,7 +423,7 @@ def test_rope_drum_atwood_machine(solver):
     assert result.energy_balance()["relative_closure"] < 1e-6
 
 
-def test_rope_drum_bearing_loss_and_tension_warning():
+def test_rope_drum_bearing_loss_and_tension_warning(caplog):
     model = dt.Model("slack_rope")
     grounds(model)
     model.add("r", "RopeDrum", tension_warning="warn_if_either_rope_end_loses_tension",
@@ -432,11 +436,12 @@ def test_rope_drum_bearing_loss_and_tension_warning():
     model.connect("r.B", "mb.M")
     force(model, "hold", "r.B", -3.0)
     lost = r"RopeDrum block 'r'.*rope end A lost tension at t = 0\.2"
-    with pytest.warns(UserWarning, match=lost):
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         result = model.simulate(stop_time=0.5)
+    assert [re.match(lost, r.getMessage()) is not None for r in caplog.records] == [True]
     assert result["r.tension_a"][-1] == pytest.approx(2.0 - 10.0 * 0.5)
     assert result["r.power_dissipated"][-1] == pytest.approx(0.2 * 25.0)
-    assert [what for _, block, what in result.events if block == "r"] == [
+    assert [e.change for e in result.events if e.block == "r"] == [
         "tension_lost in tension -> tension lost"]
 
 
@@ -469,7 +474,7 @@ def test_chain_slack_phase_in_closed_form(solver):
     x = V * tau * (1 - np.exp(-result.time[slack] / tau))
     assert np.max(np.abs(result["c.x"][slack] - x)) < 1e-7
     assert np.all(result["c.mode"][slack] == 0)
-    changes = [(t, what) for t, block, what in result.events if block == "c"]
+    changes = [(e.time, e.change) for e in result.events if e.block == "c"]
     assert changes[0][1] == "mode slack -> taut (x > S/2)"
     assert changes[0][0] == pytest.approx(t_taut, abs=1e-6 if solver == "variable" else 2e-4)
 

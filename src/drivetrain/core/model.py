@@ -10,13 +10,23 @@
     result["J1.w"]
 """
 
+from __future__ import annotations
+
+import html
 import math
 import numbers
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import InitializationError, ModelError
-from .network import Network, flatten
+from .network import FlatNetwork, Network, flatten
+
+if TYPE_CHECKING:
+    from ..compile.compiler import CompiledSystem
+    from ..compile.diagnostics import Diagnosis
+    from ..results import SimulationResult
 
 SIMULATION_DEFAULTS = {
     "stop_time": 10.0,
@@ -35,30 +45,75 @@ LOCAL_SOLVERS = ("backward_euler", "trapezoidal")
 
 
 class Model(Network):
-    def __init__(self, name="model"):
+    """A network of blocks with its simulation settings (``simulation``) and what to log
+    (``log``: "all" or a list of name patterns)."""
+
+    def __init__(self, name: str = "model"):
         super().__init__(name)
         self.simulation = dict(SIMULATION_DEFAULTS)
         self.log = "all"
         self._compiled = {}
+        self._diagnoses = {}     # structure key -> Diagnosis
+
+    def __repr__(self) -> str:
+        return (f"<Model {self.name!r}: {len(self.blocks)} blocks, "
+                f"{len(self.connections)} connections>")
+
+    def _repr_html_(self) -> str:
+        """The blocks (type and the parameters set), the connections and the settings."""
+        blocks = "".join(
+            f"<tr><td>{html.escape(name)}</td><td>{html.escape(block.type_name())}</td>"
+            f"<td>{html.escape(_set_parameters(block))}</td></tr>"
+            for name, block in self.blocks.items())
+        lines = "".join(f"<li>{html.escape(', '.join(line))}</li>" for line in self.connections)
+        settings = ", ".join(f"{key}: {value}" for key, value in self.simulation.items()
+                             if value is not None)
+        return (f"<p><b>Model {html.escape(self.name)}</b></p>"
+                "<table><tr><th>block</th><th>type</th><th>parameters set</th></tr>"
+                f"{blocks}</table><p>connections:</p><ul>{lines}</ul>"
+                f"<p>simulation: {html.escape(settings)}</p>")
 
     # ---- compiling -----------------------------------------------------------------------
-    def flatten(self):
+    def flatten(self) -> FlatNetwork:
+        """Leaf blocks by dotted path, conserving nodes and signal nets (see core/network.py)."""
         return flatten(self)
 
-    def compile(self, use_cache=True):
-        """Compile the equations (or fetch them from the cache); returns the CompiledSystem."""
+    def compile(self, use_cache: bool = True) -> CompiledSystem:
+        """Compile the equations (or fetch them from the cache); returns the CompiledSystem.
+
+        A network that no simulation could solve (see ``diagnose``) raises a StructureError
+        naming its blocks and ports before anything expensive is done."""
         from ..compile.compiler import compile_network, structure_key
 
         flat = self.flatten()
         key = structure_key(flat)
         if key not in self._compiled:
+            self._diagnosis(flat, key).raise_if_unsolvable()
             self._compiled[key] = compile_network(flat, use_cache=use_cache)
         return self._compiled[key]
 
-    def check(self):
-        """Parse, validate and compile without simulating; a report of the structure."""
-        compiled = self.compile()
+    def _diagnosis(self, flat, key):
+        if key not in self._diagnoses:
+            self._diagnoses[key] = self.diagnose(flat)
+        return self._diagnoses[key]
+
+    def diagnose(self, flat: FlatNetwork | None = None) -> Diagnosis:
+        """Unconnected ports and the under- or over-determined parts of the network, found
+        without compiling (``Diagnosis.free_ports``, ``Diagnosis.problems``)."""
+        from ..compile.diagnostics import diagnose
+
+        return diagnose(self.flatten() if flat is None else flat)
+
+    def check(self) -> dict:
+        """Parse, validate and compile without simulating; a report of the structure.
+
+        Raises a StructureError when the network cannot be solved; ``unconnected_ports`` lists
+        the conserving ports connected to nothing (free ends: often a forgotten connection)."""
+        from ..compile.compiler import structure_key
+
         flat = self.flatten()
+        free = list(self._diagnosis(flat, structure_key(flat)).free_ports)
+        compiled = self.compile()
         return {
             "blocks": len(flat.leaves),
             "nodes": len(flat.nodes),
@@ -70,10 +125,12 @@ class Model(Network):
             "switched_constraints": len(compiled.switched),
             "zero_crossings": len(compiled.zero_crossings),
             "modes": len(compiled.modes),
+            "unconnected_ports": free,
         }
 
     # ---- simulating ----------------------------------------------------------------------
-    def settings(self, **overrides):
+    def settings(self, **overrides: Any) -> dict:
+        """The simulation settings with ``overrides``, checked (unknown names, ranges)."""
         settings = dict(self.simulation)
         for key, value in overrides.items():
             if key not in SIMULATION_DEFAULTS:
@@ -86,10 +143,15 @@ class Model(Network):
             settings[key] = value
         return validate_settings(settings)
 
-    def simulate(self, log=None, progress=None, **overrides):
+    def simulate(self, log: str | Sequence[str] | None = None,
+                 progress: Callable[[float], None] | None = None,
+                 **overrides: Any) -> SimulationResult:
         """Simulate; keyword arguments override the simulation settings.
 
         ``log``: "all" or a list of name patterns; ``progress``: called with each recorded time.
+        A network that cannot be solved raises a StructureError naming its blocks and ports
+        before anything is compiled; a start that cannot be made consistent raises an
+        InitializationError that names the undetermined part where the equations are singular.
         """
         from ..results import Recorder
         from ..solve.runtime import Runtime
@@ -103,7 +165,7 @@ class Model(Network):
             self._run(runtime, recorder, flat, settings)
         except InitializationError as problem:
             if not recorder.count:  # no consistent start: nothing to keep
-                raise
+                raise _named_start_problem(problem, runtime, flat) from None
             # no consistent state after an event: the run stops there, keeping what it computed
             raise runtime.failure(f"simulation of {self.name!r} stopped: {problem}",
                                   recorder) from None
@@ -137,6 +199,26 @@ class Model(Network):
             runtime.check_guards(runtime.t0, runtime.y, runtime.yp, recorder)
             run_fixed(runtime, recorder, stop, settings["fixed_step"], settings["local_solver"],
                       settings["nonlinear_iterations"], settings["output_interval"], events)
+
+
+def _named_start_problem(problem, runtime, flat):
+    """An initialisation failure, with the parts of the network that are singular at the start
+    state named (and the free ports among them), when the equations are singular there."""
+    from ..compile.diagnostics import diagnose_state
+
+    try:
+        matrix = runtime._index1_matrix(runtime.t0, runtime.y, runtime.yp)
+    except (ArithmeticError, ValueError, RuntimeError):  # not evaluable there: say what we know
+        return problem
+    diagnosis = diagnose_state(flat, runtime.compiled, matrix)
+    if not diagnosis.parts:
+        return problem
+    return InitializationError(f"{problem}; at the start: " + "; ".join(diagnosis.problems))
+
+
+def _set_parameters(block):
+    explicit = sorted(getattr(block, "explicit", ()))
+    return ", ".join(f"{name}: {block.shown_value(name)}" for name in explicit)
 
 
 def output_grid(start, stop, interval):

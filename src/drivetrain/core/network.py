@@ -19,7 +19,8 @@ class Network:
         self.exposed = {}
 
     # ---- building ------------------------------------------------------------------------
-    def add(self, name, block_type, /, **values):
+    def add(self, name: str, block_type: "str | type[Component] | Network", /,
+            **values) -> "Component | SubsystemInstance":
         """Add a block; ``block_type`` is a type name, a Component class or a subsystem."""
         if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
             raise ModelError(f"{self.name}: block name {name!r} is not valid; use letters, digits "
@@ -37,7 +38,7 @@ class Network:
         self.blocks[name] = block
         return block
 
-    def connect(self, *ports):
+    def connect(self, *ports: str) -> None:
         """Join ports (``"block.PORT"``) into one node or signal net."""
         if len(ports) == 1 and isinstance(ports[0], (list, tuple)):
             ports = tuple(ports[0])
@@ -47,7 +48,7 @@ class Network:
             self._check_port(port)
         self.connections.append(tuple(ports))
 
-    def expose(self, port_name, *inner):
+    def expose(self, port_name: str, *inner: str) -> None:
         """Make inner ports available as this subsystem's port ``port_name``."""
         for port in inner:
             self._check_port(port, "exposed port")
@@ -86,8 +87,9 @@ class Network:
             network = block.definition if isinstance(block, SubsystemInstance) else None
         return block
 
-    def set(self, path, value):
-        """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files)."""
+    def set(self, path: str, value: object) -> None:
+        """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files); ``None``
+        unsets it (the default again, as if never set)."""
         if not isinstance(path, str) or "." not in path:
             raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {path!r}")
         block_path, parameter = path.rsplit(".", 1)
@@ -106,6 +108,11 @@ class SubsystemInstance:
 
     def type_name(self):
         return self.definition.name
+
+    def __repr__(self):
+        ports = ", ".join(self.definition.exposed) or "none"
+        return (f"<subsystem {self.type_name()!r} block {self.name!r}: "
+                f"{len(self.definition.blocks)} blocks, ports {ports}>")
 
 
 def copy_network(network):
@@ -152,8 +159,12 @@ def flatten(network):
     for leaf_path, component in flat.leaves.items():
         for port in component.active_ports():
             groups.add((leaf_path, port.name))
-    for members in groups.groups():
-        _classify(members, flat)
+    unconnected = [end for members in groups.groups() for end in _classify(members, flat)]
+    if unconnected:
+        names = ", ".join(sorted(f"{path}.{port}" for path, port in unconnected))
+        several = len(unconnected) > 1
+        raise ConnectionError(f"signal input{'s' if several else ''} {names} "
+                              f"{'are' if several else 'is'} not connected to any signal output")
     return flat
 
 
@@ -243,6 +254,8 @@ def _port(flat, end):
 
 
 def _classify(members, flat):
+    """Record one connection group as a node or a signal net; returns its signal inputs when
+    no output feeds them."""
     ports = [(end, _port(flat, end)) for end in members]
     signals = [(end, p) for end, p in ports if p.is_signal]
     conserving = [(end, p) for end, p in ports if not p.is_signal]
@@ -256,19 +269,18 @@ def _classify(members, flat):
             raise ConnectionError(f"connection [{label}] joins ports of different domains "
                                   f"({', '.join(sorted(domains))}); join one domain only")
         flat.nodes.append((conserving[0][1].domain, [end for end, _ in conserving]))
-        return
+        return []
     outputs = [end for end, p in signals if p.direction == "out"]
     inputs = [end for end, p in signals if p.direction == "in"]
     if len(outputs) > 1:
         raise ConnectionError(f"connection [{label}] joins {len(outputs)} signal outputs "
                               f"({', '.join(f'{a}.{b}' for a, b in outputs)}); one output may "
                               "drive any number of inputs")
-    if not outputs and inputs:
-        names = ", ".join(f"{a}.{b}" for a, b in inputs)
-        raise ConnectionError(f"signal input {names} is not connected to any signal output")
-    if outputs:
-        _check_units(outputs[0], inputs, flat)
-        flat.nets.append((outputs[0], inputs))
+    if not outputs:
+        return inputs
+    _check_units(outputs[0], inputs, flat)
+    flat.nets.append((outputs[0], inputs))
+    return []
 
 
 def _check_units(source, sinks, flat):
