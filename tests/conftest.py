@@ -7,6 +7,9 @@ import pathlib
 import tempfile
 
 os.environ.setdefault("DRIVETRAIN_JIT", "1")
+# two test workers on two cores: numerical libraries with threads of their own only spin
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("DRIVETRAIN_CACHE", str(pathlib.Path(tempfile.gettempdir()) / "drivetrain-test-cache"))
 
 import pytest  # noqa: E402

@@ -41,6 +41,10 @@ def build_object(ir_module):
     module = llvm.parse_assembly(str(ir_module))
     module.verify()
     tuning = llvm.create_pipeline_tuning_options(speed_level=OPTIMIZATION_LEVEL)
+    # straight-line code: vectorising it costs compile time (superlinear in a function's
+    # length) and gained nothing measurable
+    tuning.slp_vectorization = False
+    tuning.loop_vectorization = False
     passes = llvm.create_pass_builder(machine, tuning)
     passes.getModulePassManager().run(module, passes)
     return machine.emit_object(module)

@@ -83,9 +83,11 @@ class Model(Network):
 
         A network that no simulation could solve (see ``diagnose``) raises a StructureError
         naming its blocks and ports before anything expensive is done."""
+        return self._compiled_for(self.flatten(), use_cache)
+
+    def _compiled_for(self, flat, use_cache=True):
         from ..compile.compiler import compile_network, structure_key
 
-        flat = self.flatten()
         key = structure_key(flat)
         if key not in self._compiled:
             self._diagnosis(flat, key).raise_if_unsolvable()
@@ -155,14 +157,16 @@ class Model(Network):
         """
         from ..results import Recorder
         from ..solve.runtime import Runtime
+        from ..solve.threads import single_threaded
 
         settings = self.settings(**overrides)
-        compiled = self.compile()
         flat = self.flatten()
+        compiled = self._compiled_for(flat)
         runtime = Runtime(compiled, flat, start_time=settings["start_time"])
         recorder = Recorder(runtime, self.log if log is None else log, progress=progress)
         try:
-            self._run(runtime, recorder, flat, settings)
+            with single_threaded():
+                self._run(runtime, recorder, flat, settings)
         except InitializationError as problem:
             if not recorder.count:  # no consistent start: nothing to keep
                 raise _named_start_problem(problem, runtime, flat) from None
