@@ -31,4 +31,8 @@ def __getattr__(name):
         from .modelfile import load
 
         return load
+    if name == "linearize":
+        from .analysis.linearize import linearize
+
+        return linearize
     raise AttributeError(f"module 'drivetrain' has no attribute {name!r}")
