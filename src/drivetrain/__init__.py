@@ -35,4 +35,8 @@ def __getattr__(name):
         from .analysis.linearize import linearize
 
         return linearize
+    if name == "sweep":
+        from .analysis.sweep import sweep
+
+        return sweep
     raise AttributeError(f"module 'drivetrain' has no attribute {name!r}")

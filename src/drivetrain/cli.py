@@ -127,6 +127,9 @@ def build_parser():
     examples.add_argument("--plot", nargs="+", action="extend", metavar="VAR",
                           help="plot variables to <out stem>.png")
     examples.set_defaults(handler=command_examples, stop_time=None, solver=None, log=None)
+    from .analysis.commands import add_commands
+
+    add_commands(commands)
     return parser
 
 
