@@ -39,4 +39,8 @@ def __getattr__(name):
         from .analysis.sweep import sweep
 
         return sweep
+    if name == "fit":
+        from .analysis.fit import fit
+
+        return fit
     raise AttributeError(f"module 'drivetrain' has no attribute {name!r}")

@@ -30,7 +30,8 @@ import sys
 import threading
 import time
 
-from ..errors import ModelError, ParameterError, SimulationError
+from ..errors import ModelError, SimulationError
+from ._parameters import declaration_of, is_structural, values_restored
 
 
 def sweep(model, variants, *, client=None, processes=None, log=None, progress=True,
@@ -108,21 +109,7 @@ def _worker_count(client, processes):
 
 # ---- payloads: the pickled, compiled model per structure ---------------------------------------
 def _structural(model, path):
-    """True when the parameter ``path`` decides the structure (an option or a vector size)."""
-    import difflib
-
-    if not isinstance(path, str) or "." not in path:
-        raise ParameterError(f"sweep: a parameter path is '<block>.<parameter>', got {path!r}")
-    block_path, name = path.rsplit(".", 1)
-    block = model.block_at(block_path)
-    declaration = block.declaration(name) if hasattr(block, "declaration") else None
-    if declaration is None:
-        names = [d.name for d in getattr(block, "parameters", ())]
-        close = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
-        hint = f" (did you mean {block_path}.{close[0]}?)" if close else ""
-        raise ParameterError(f"sweep: {path!r}: block {block_path!r} has no parameter "
-                             f"{name!r}{hint}; valid: {', '.join(names) or 'none'}")
-    return declaration.is_choice or getattr(declaration, "is_vector", False)
+    return is_structural(declaration_of(model, path, "sweep"))
 
 
 def _payloads(model, points):
@@ -204,25 +191,17 @@ def run_variants(payload, items, log, settings):
 
 def _run_one(model, index, values, log, settings):
     started = time.perf_counter()
-    saved = []
     try:
-        for path, value in values.items():
-            block_path, name = path.rsplit(".", 1)
-            block = model.block_at(block_path)
-            saved.append((block, name, block.values.get(name), name in block.explicit))
-            model.set(path, value)
-        result, error = model.simulate(log=log, **settings), None
+        with values_restored(model, [p for p in values if isinstance(p, str) and "." in p]):
+            for path, value in values.items():
+                model.set(path, value)
+            result, error = model.simulate(log=log, **settings), None
     except SimulationError as problem:
         result, error = problem.partial_result, str(problem)
     except ModelError as problem:
         result, error = None, str(problem)
     except Exception as problem:  # noqa: BLE001 - a variant's failure must not stop the sweep
         result, error = None, f"{type(problem).__name__}: {problem}"
-    finally:
-        for block, name, value, explicit in reversed(saved):
-            block.values[name] = value
-            if not explicit:
-                block.explicit.discard(name)
     return Outcome(index, values, result, error, time.perf_counter() - started)
 
 
