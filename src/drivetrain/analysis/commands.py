@@ -1,8 +1,8 @@
-"""The analysis commands of the ``drivetrain`` command line: ``sweep`` (``export-fmu`` and
-``report`` join it as they are built).
+"""The analysis commands of the ``drivetrain`` command line.
 
     drivetrain sweep MODEL.yaml --vary NAME=V1,V2,... [--vary ...] [--scheduler ADDRESS]
                      [--processes N] [--stop-time T] [--final VAR ...] [--out sweep.parquet]
+    drivetrain export-fmu MODEL.yaml -o MODEL.fmu [--input BLOCK ...] [--output VAR ...]
 """
 
 import os
@@ -31,6 +31,17 @@ def add_commands(commands):
                             "variable)")
     sweep.add_argument("--out", metavar="FILE", help="the table: .parquet or .csv")
     sweep.set_defaults(handler=command_sweep)
+
+    fmu = commands.add_parser("export-fmu", help="write a model file as an FMI 2.0 "
+                                                 "co-simulation FMU")
+    fmu.add_argument("model", metavar="MODEL.yaml")
+    fmu.add_argument("-o", "--output-file", required=True, metavar="MODEL.fmu",
+                     help="the FMU to write")
+    fmu.add_argument("--input", nargs="+", action="extend", metavar="BLOCK",
+                     help="Constant blocks that become FMU inputs (default: all of them)")
+    fmu.add_argument("--output", nargs="+", action="extend", metavar="VAR",
+                     help="variables that become FMU outputs (default: the logged ones)")
+    fmu.set_defaults(handler=command_export_fmu)
 
 
 def parse_vary(text):
@@ -102,6 +113,19 @@ def command_sweep(args):
             lines.append(f"{args.model}: ... and {len(failed) - MAX_ERRORS_SHOWN} more failed "
                          "variants (see the error column)")
         raise Failed(lines)
+    return 0
+
+
+def command_export_fmu(args):
+    from ..cli import _load
+
+    model = _load(args.model)
+    try:
+        path = model.export_fmu(args.output_file, inputs=args.input, outputs=args.output)
+    except OSError as problem:
+        raise ModelError(f"cannot write {args.output_file!r}: {problem.strerror or problem}") \
+            from None
+    print(f"{model.name}: FMI 2.0 co-simulation FMU written to {path}")
     return 0
 
 

@@ -72,6 +72,12 @@ class Model(Network):
             "modes": len(compiled.modes),
         }
 
+    def export_fmu(self, path, *, inputs=None, outputs=None, parameters=None):
+        """Write this model as an FMI 2.0 co-simulation FMU (see drivetrain.analysis.fmu)."""
+        from ..analysis.fmu import export_fmu
+
+        return export_fmu(self, path, inputs=inputs, outputs=outputs, parameters=parameters)
+
     # ---- simulating ----------------------------------------------------------------------
     def settings(self, **overrides):
         settings = dict(self.simulation)
