@@ -3,6 +3,7 @@
     drivetrain sweep MODEL.yaml --vary NAME=V1,V2,... [--vary ...] [--scheduler ADDRESS]
                      [--processes N] [--stop-time T] [--final VAR ...] [--out sweep.parquet]
     drivetrain export-fmu MODEL.yaml -o MODEL.fmu [--input BLOCK ...] [--output VAR ...]
+    drivetrain report MODEL.yaml --out report.html [--plot VAR ...] [--stop-time T]
 """
 
 import os
@@ -42,6 +43,15 @@ def add_commands(commands):
     fmu.add_argument("--output", nargs="+", action="extend", metavar="VAR",
                      help="variables that become FMU outputs (default: the logged ones)")
     fmu.set_defaults(handler=command_export_fmu)
+
+    report = commands.add_parser("report", help="simulate a model file and write a "
+                                                "self-contained HTML report")
+    report.add_argument("model", metavar="MODEL.yaml")
+    report.add_argument("--out", required=True, metavar="report.html", help="the report")
+    report.add_argument("--plot", nargs="+", action="extend", metavar="VAR",
+                        help="variables to plot (default: the first logged ones)")
+    report.add_argument("--stop-time", type=float, metavar="T", help="stop time in s")
+    report.set_defaults(handler=command_report)
 
 
 def parse_vary(text):
@@ -126,6 +136,23 @@ def command_export_fmu(args):
         raise ModelError(f"cannot write {args.output_file!r}: {problem.strerror or problem}") \
             from None
     print(f"{model.name}: FMI 2.0 co-simulation FMU written to {path}")
+    return 0
+
+
+def command_report(args):
+    from ..cli import Failed, _load
+    from .report import write_report
+
+    model = _load(args.model)
+    settings = {"stop_time": args.stop_time} if args.stop_time is not None else {}
+    try:
+        path, error = write_report(model, args.out, signals=args.plot, **settings)
+    except OSError as problem:
+        raise ModelError(f"cannot write {args.out!r}: {problem.strerror or problem}") from None
+    if error:
+        raise Failed([f"{args.model}: {error.splitlines()[0]} (report of the run up to the "
+                      f"failure written to {path})"])
+    print(f"{model.name}: report written to {path}")
     return 0
 
 
