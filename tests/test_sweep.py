@@ -106,3 +106,34 @@ def test_dask_local_cluster_runs_the_variants_without_recompiling(tmp_path, monk
     assert not list(tmp_path.glob("system_*.pkl"))
     local = dt.sweep(model, grid, processes=1, stop_time=1.0, log=["J.w"], progress=False)
     np.testing.assert_array_equal(local.to_dataframe()["J.w"], frame["J.w"])
+
+
+def test_sweep_on_the_command_line(tmp_path, capsys):
+    import pandas as pd
+
+    from drivetrain import cli
+
+    model = tmp_path / "decay.yaml"
+    model.write_text("format_version: 2\nname: decay\nblocks:\n"
+                     "  J: {type: Inertia, inertia: 1, initial_velocity: 1}\n"
+                     "  d: {type: RotationalDamper, damping_coefficient: 0.5}\n"
+                     "  g: {type: MechanicalRotationalReference}\n"
+                     "connections: [[J.I, d.R], [d.C, g.W]]\nsimulation: {stop_time: 1}\n"
+                     "log: [J.w]\n")
+    out = tmp_path / "sweep.parquet"
+    assert cli.main(["sweep", str(model), "--vary", "d.damping_coefficient=0.1:0.3:3",
+                     "--vary", "J.inertia=1,2 kg*m^2", "--processes", "1",
+                     "--out", str(out)]) == 0
+    assert "6 variants, 6 ok, 0 failed" in capsys.readouterr().out
+    frame = pd.read_parquet(out)
+    assert len(frame) == 6 and set(frame["status"]) == {"ok"}
+    np.testing.assert_allclose(frame["J.w"][:2], np.exp([-0.1, -0.05]), rtol=1e-5)
+    # a failing variant: the table is still written, the exit status says so
+    assert cli.main(["sweep", str(model), "--vary", "d.damping_coefficient=0.1,-1",
+                     "--processes", "1", "--out", str(tmp_path / "s.csv")]) == 1
+    captured = capsys.readouterr()
+    assert "variant 1:" in captured.err and "damping_coefficient" in captured.err
+    assert len(pd.read_csv(tmp_path / "s.csv")) == 2
+    # usage errors
+    assert cli.main(["sweep", str(model), "--vary", "nothing"]) == 2
+    assert cli.main(["sweep", str(model), "--vary", "J.inertia=1", "--out", "x.txt"]) == 2
