@@ -23,7 +23,7 @@ import numbers
 import numpy as np
 
 from ..errors import ModelError, ParameterError, SimulationError
-from ._parameters import declaration_of, is_structural, values_restored
+from ._parameters import declaration_of, in_default_unit, is_structural, values_restored
 
 # tighter than the simulation defaults: finite differences of the solution need its noise to be
 # far below the parameter steps
@@ -65,9 +65,9 @@ def fit(model, data, parameters, signals, *, log=None, **settings):
         raise ModelError("fit: name at least one parameter to estimate")
     declarations = [_numeric_declaration(model, name) for name in names]
     low, high = _bounds(parameters, names)
-    factors = [_unit_factor(d) for d in declarations]
-    current = [model.block_at(n.rsplit(".", 1)[0]).values[n.rsplit(".", 1)[1]] for n in names]
-    start = np.clip([v / f for v, f in zip(current, factors)], low, high)
+    current = [in_default_unit(d, model.block_at(n.rsplit(".", 1)[0]).values[d.name])
+               for n, d in zip(names, declarations)]
+    start = np.clip(current, low, high)
     start = np.where(start == low, low + 1e-3 * (high - low), start)
     start = np.where(start == high, high - 1e-3 * (high - low), start)
     settings = {**FIT_TOLERANCES, "stop_time": float(times[-1]), **settings}
@@ -148,12 +148,6 @@ def _bounds(parameters, names):
         low.append(float(bound[0]))
         high.append(float(bound[1]))
     return np.array(low), np.array(high)
-
-
-def _unit_factor(declaration):
-    from .. import units
-
-    return units.si_factor(declaration.unit)[0]
 
 
 def _scale(values):

@@ -91,17 +91,15 @@ def _identifier(name):
 
 def interface(model, compiled, flat, inputs, outputs, parameters):
     """The FMU's variables and settings (the content of interface.json)."""
-    from .. import units
     from ..results import select_columns
+    from ._parameters import ConstantInput, constant_blocks, in_default_unit
 
-    constants = [p for p, b in flat.leaves.items() if type(b).__name__ == "Constant"]
-    chosen_inputs = constants if inputs is None else [_constant(flat, n) for n in inputs]
-    input_specs = []
-    for path in chosen_inputs:
-        factor, offset = _constant_scale(flat.leaves[path])
-        value = factor * flat.leaves[path].values["value"] + offset
-        input_specs.append({"name": f"{path}.out", "block": path, "start": value,
-                            "description": f"value of Constant block {path!r} (SI units)"})
+    chosen = [ConstantInput(flat, compiled, n, "export_fmu")
+              for n in (constant_blocks(flat) if inputs is None else inputs)]
+    chosen_inputs = [c.path for c in chosen]
+    input_specs = [{"name": c.name, "block": c.path, "start": c.output(c.block.values["value"]),
+                    "description": f"value of Constant block {c.path!r} (SI units)"}
+                   for c in chosen]
     observables = compiled.observables
     if outputs is None:
         names = [observables[i][0] for i in select_columns(observables, model.log)]
@@ -121,10 +119,10 @@ def interface(model, compiled, flat, inputs, outputs, parameters):
             continue
         if name == "value" and path in chosen_inputs:
             continue
-        factor, offset = units.si_factor(declaration.unit)
-        parameter_specs.append({"name": full, "start": (component.values[name] - offset) /
-                                factor, "description": f"{declaration.description} "
-                                                       f"[{declaration.unit}]"})
+        parameter_specs.append({"name": full,
+                                "start": in_default_unit(declaration, component.values[name]),
+                                "description": f"{declaration.description} "
+                                               f"[{declaration.unit}]"})
     if parameters is not None:
         missing = set(parameters) - {p["name"] for p in parameter_specs}
         if missing:
@@ -149,20 +147,6 @@ def _numeric_parameters(model, flat):
                 yield path, declaration.name, declaration, component
 
 
-def _constant(flat, name):
-    path = name[:-4] if name.endswith(".out") else name
-    block = flat.leaves.get(path)
-    if block is None or type(block).__name__ != "Constant":
-        raise ModelError(f"export_fmu: input {name!r} must be a Constant block of the model")
-    return path
-
-
-def _constant_scale(block):
-    from ..library.foundation.signals._source import scale
-
-    return scale(block)
-
-
 class Stepper:
     """A run advanced in steps: one Runtime, inputs as Constant values between the steps."""
 
@@ -175,12 +159,10 @@ class Stepper:
         self.flat = model.flatten()
         self.settings = model.settings(**spec["settings"])
         self.runtime = Runtime(self.compiled, self.flat, start_time=start_time)
-        offsets = {(p, n): o for p, n, _, o in self.compiled.parameters}
-        self.inputs = {}
-        for item in spec["inputs"]:
-            block = self.flat.leaves[item["block"]]
-            factor, offset = _constant_scale(block)
-            self.inputs[item["name"]] = (offsets[(item["block"], "value")], factor, offset)
+        from ._parameters import ConstantInput
+
+        self.inputs = {item["name"]: ConstantInput(self.flat, self.compiled, item["block"],
+                                                   "FMU") for item in spec["inputs"]}
         index = {name: i for i, (name, _, _) in enumerate(self.compiled.observables)}
         self.output_index = {item["name"]: index[item["name"]] for item in spec["outputs"]}
         self._apply(inputs)
@@ -197,10 +179,10 @@ class Stepper:
         changed = False
         p = self.runtime.p
         for name, value in values.items():
-            offset_in_p, factor, offset = self.inputs[name]
-            number = (float(value) - offset) / factor
-            if p[offset_in_p] != number:
-                p[offset_in_p] = number
+            constant = self.inputs[name]
+            number = constant.value(float(value))
+            if p[constant.p_index] != number:
+                p[constant.p_index] = number
                 changed = True
         return changed
 

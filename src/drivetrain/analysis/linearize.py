@@ -32,6 +32,7 @@ import difflib
 import numpy as np
 
 from ..errors import ModelError
+from ._parameters import ConstantInput
 
 RELATIVE_STEP = 1e-6
 CONSISTENCY_ROUNDS = 10
@@ -192,31 +193,18 @@ def _input_label(name):
 
 def _input_column(runtime, compiled, flat, name, t, y, yp):
     """dF/du for the Constant block ``name`` (u its output in SI units)."""
-    from ..library.foundation.signals._source import scale
-
-    path = name[:-4] if name.endswith(".out") else name
-    block = flat.leaves.get(path)
-    if block is None:
-        constants = sorted(p for p, b in flat.leaves.items() if type(b).__name__ == "Constant")
-        raise ModelError(f"linearize: input {name!r} is not a block of the model; inputs are "
-                         f"Constant blocks: {', '.join(constants) or 'none in this model'}")
-    if type(block).__name__ != "Constant":
-        raise ModelError(f"linearize: input {name!r} is a {type(block).__name__} block; an input "
-                         "must be a Constant block (its value becomes the input): put a Constant "
-                         "where the signal enters")
-    offset = next(o for p, n, _, o in compiled.parameters if p == path and n == "value")
-    factor, _ = scale(block)
+    constant = ConstantInput(flat, compiled, name, "linearize")
     p = runtime.p
-    value = p[offset]
+    value = p[constant.p_index]
     h = RELATIVE_STEP * (1.0 + abs(value))
     try:
-        p[offset] = value + h
+        p[constant.p_index] = value + h
         up = runtime.residual(t, y, yp)
-        p[offset] = value - h
+        p[constant.p_index] = value - h
         down = runtime.residual(t, y, yp)
     finally:
-        p[offset] = value
-    return (up - down) / (2 * h) / factor
+        p[constant.p_index] = value
+    return (up - down) / (2 * h) / constant.factor
 
 
 def _point_from_result(runtime, compiled, result, t):

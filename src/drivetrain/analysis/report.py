@@ -94,7 +94,7 @@ def _numeric(value):
 
 
 def _parameters_table(model):
-    from .. import units
+    from ._parameters import in_default_unit
 
     rows = []
     for path, component in model.flatten().leaves.items():
@@ -104,11 +104,9 @@ def _parameters_table(model):
             value = component.values[declaration.name]
             unit = declaration.unit
             if unit is not None and not isinstance(value, str):
-                factor, offset = units.si_factor(unit)
-                if isinstance(value, tuple):
-                    value = "[" + ", ".join(f"{(v - offset) / factor:.6g}" for v in value) + "]"
-                else:
-                    value = f"{(value - offset) / factor:.6g}"
+                value = in_default_unit(declaration, value)
+                value = ("[" + ", ".join(f"{v:.6g}" for v in value) + "]"
+                         if isinstance(value, tuple) else f"{value:.6g}")
             rows.append((path, component.type_name(), declaration.name, value, unit or ""))
     return _table(("block", "type", "parameter", "value", "unit"), rows, numeric=(3,))
 
