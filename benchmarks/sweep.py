@@ -23,6 +23,7 @@ otherwise).
 """
 
 import argparse
+import logging
 import os
 import sys
 import time
@@ -102,7 +103,8 @@ def main(argv=None):
 
     started = time.perf_counter()
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+                      dashboard_address=None, silence_logs=logging.CRITICAL) as cluster, \
+            Client(cluster) as client:
         remote = dt.sweep(model, variants, client=client, progress=False, **settings)
     dask_time = time.perf_counter() - started
 
@@ -111,8 +113,9 @@ def main(argv=None):
     c = remote.to_dataframe(final=["load.w"])["load.w"].to_numpy()
     failed = len(local.errors) + len(remote.errors)
     jit = "off" if args.no_jit else "on"
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{len(points)} variants, {args.workers} workers, numba {jit}, "
-          f"{os.cpu_count()} CPUs")
+          f"{os.cpu_count()} CPUs, load average {load:.1f} at the end")
     print(f"  serial loop   {serial_time:7.2f} s  ({1000 * serial_time / len(points):.1f} ms "
           "per variant)")
     print(f"  local sweep   {local_time:7.2f} s  ({serial_time / local_time:.2f}x the serial "

@@ -1,5 +1,6 @@
 """dt.sweep: grids and given points in local processes and on a Dask LocalCluster."""
 
+import logging
 import math
 
 import numpy as np
@@ -93,7 +94,8 @@ def test_dask_local_cluster_runs_the_variants_without_recompiling(tmp_path, monk
     model.compile(use_cache=False)
     grid = {"d.damping_coefficient": [0.1, 0.2, 0.3, 0.4, 0.5], "J.inertia": [1.0, 2.0]}
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=None,
+                                  silence_logs=logging.CRITICAL) as cluster, \
             distributed.Client(cluster) as client:
         sweep = dt.sweep(model, grid, client=client, stop_time=1.0, log=["J.w"],
                          progress=False)
