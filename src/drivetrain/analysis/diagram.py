@@ -25,35 +25,38 @@ def network_svg(model):
     blocks = list(model.blocks)
     lines = [tuple(line) for line in model.connections]
     columns = _columns(blocks, lines)
-    boxes = {}
-    heights = {}
-    for column, members in enumerate(columns):
+    column_of = {name: k for k, members in enumerate(columns) for name in members}
+    left_edge = {name: MARGIN + column_of[name] * (BOX_WIDTH + COLUMN_GAP) for name in blocks}
+    # a line's dot sits at the mean of its blocks' centres; the side a port is drawn on (the
+    # one facing its dot) depends on the columns only, the boxes' heights on those sides
+    owner = [[p.split(".", 1)[0] for p in line] for line in lines]
+    dot_x = [sum(left_edge[b] + BOX_WIDTH / 2 for b in members) / len(members)
+             for members in owner]
+    sides = {name: {"left": [], "right": []} for name in blocks}
+    for line, x in zip(lines, dot_x):
+        for port in line:
+            block, name = port.split(".", 1)
+            side = "right" if x >= left_edge[block] + BOX_WIDTH / 2 else "left"
+            if name not in sides[block][side]:
+                sides[block][side].append(name)
+    heights = {name: max(BOX_HEIGHT, 30 + PORT_GAP * max(len(v) for v in sides[name].values()))
+               for name in blocks}
+    tops = {}
+    for members in columns:
         y = MARGIN
         for name in members:
-            ports = sorted({p.split(".", 1)[1] for line in lines for p in line
-                            if p.split(".", 1)[0] == name})
-            height = max(BOX_HEIGHT, 22 + PORT_GAP * ((len(ports) + 1) // 2))
-            boxes[name] = (MARGIN + column * (BOX_WIDTH + COLUMN_GAP), y, ports)
-            heights[name] = height
-            y += height + ROW_GAP
-    # each connection line's dot: the mean of its blocks' centres, pulled between columns
-    dots = []
-    for line in lines:
-        centres = [_centre(boxes[p.split(".", 1)[0]], heights[p.split(".", 1)[0]]) for p in line]
-        x = sum(c[0] for c in centres) / len(centres)
-        y = sum(c[1] for c in centres) / len(centres)
-        dots.append((x, y))
-    # ports: on the side facing their line's dot, spread along that side
+            tops[name] = y
+            y += heights[name] + ROW_GAP
     anchors = {}
-    for name, (x, y, ports) in boxes.items():
-        sides = {"left": [], "right": []}
-        for port in ports:
-            dot = next(dots[i] for i, line in enumerate(lines) if f"{name}.{port}" in line)
-            sides["right" if dot[0] >= x + BOX_WIDTH / 2 else "left"].append(port)
-        for side, members in sides.items():
+    for name in blocks:
+        for side, members in sides[name].items():
             for k, port in enumerate(members):
-                px = x + BOX_WIDTH if side == "right" else x
-                anchors[(name, port)] = (px, y + 28 + k * PORT_GAP, side)
+                px = left_edge[name] + (BOX_WIDTH if side == "right" else 0)
+                anchors[(name, port)] = (px, tops[name] + 28 + k * PORT_GAP, side)
+    dots = [(x, sum(tops[b] + heights[b] / 2 for b in members) / len(members))
+            for x, members in zip(dot_x, owner)]
+    boxes = {name: (left_edge[name], tops[name], sorted({p for v in sides[name].values()
+                                                         for p in v})) for name in blocks}
     width = MARGIN * 2 + len(columns) * BOX_WIDTH + max(0, len(columns) - 1) * COLUMN_GAP
     height = MARGIN * 2 + max((boxes[n][1] + heights[n] for n in boxes), default=0)
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" class="network" width="{width}" '
@@ -125,11 +128,6 @@ def _fit(text, room=BOX_WIDTH - 40, per_character=5.0):
     if len(text) * per_character <= room:
         return ""
     return f' textLength="{room}" lengthAdjust="spacingAndGlyphs"'
-
-
-def _centre(box, height):
-    x, y, _ = box
-    return x + BOX_WIDTH / 2, y + height / 2
 
 
 def _is_signal(model, line):
