@@ -446,9 +446,11 @@ def test_bundled_examples_are_the_reference_files():
     from drivetrain import examples
 
     shared = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "reference"
-    # the reference cases first, then the examples the block reference names (sdl_...)
+    # the reference cases first, then the examples the block reference names (sdl_...) and
+    # the analysis examples (a vehicle on a drive cycle)
     assert examples.names()[:3] == ["Oscillator", "First", "CoupledClutches"]
-    assert all(name.startswith("sdl_") for name in examples.names()[3:])
+    assert all(name.startswith("sdl_") or name == "vehicle_ftp75"
+               for name in examples.names()[3:])
     for name in examples.names():
         data = modelfile.read_document(examples.path(name))
         assert data["format_version"] == 2 and data["blocks"]
