@@ -126,3 +126,25 @@ def test_export_fmu_on_the_command_line(tmp_path, capsys):
     assert {"J.w", "d.damping_coefficient"} <= names
     assert cli.main(["export-fmu", str(model), "-o", str(tmp_path / "x.zip")]) == 1
     assert "must end in .fmu" in capsys.readouterr().err
+
+
+def test_an_initial_value_left_alone_stays_a_guess(tmp_path):
+    """The load's initial speed is a guess that the gear overrides; exporting every parameter
+    must not turn it into a requirement that conflicts with the motor's."""
+    m = dt.Model("geared")
+    m.add("motor", "Inertia", inertia=0.1, initial_velocity=10.0)
+    m.add("gear", "SimpleGear", follower_to_base_teeth_ratio=2.0,
+          friction_model="no_meshing_losses")
+    m.add("load", "Inertia", inertia=1.0)
+    m.add("d", "RotationalDamper", damping_coefficient=0.5)
+    m.add("g", "MechanicalRotationalReference")
+    m.connect("motor.I", "gear.B")
+    m.connect("gear.F", "load.I", "d.R")
+    m.connect("d.C", "g.W")
+    m.log = ["load.w"]
+    m.simulation.update(relative_tolerance=1e-10, absolute_tolerance=1e-12)
+    fmu = m.export_fmu(tmp_path / "geared.fmu")
+    result = simulate_fmu(fmu, stop_time=1.0, output_interval=0.01, output=["load.w"])
+    native = m.simulate(stop_time=1.0, output_interval=0.01)
+    assert native["load.w"][0] == pytest.approx(-5.0)
+    assert close_to(result, native, "load.w") < 1e-6

@@ -69,8 +69,10 @@ class DrivetrainSlave(Fmi2Slave):
 
         with open(self._folder / "model.pkl", "rb") as handle:
             model = pickle.load(handle)
+        starts = {p["name"]: p["start"] for p in self._spec["parameters"]}
         for name, value in self._parameters.items():
-            model.set(name, value)
+            if value != starts[name]:  # set by the importer: an initial value becomes a must
+                model.set(name, value)
         self._stepper = Stepper(model, self._spec, getattr(self, "_start_time", 0.0),
                                 dict(self._inputs))
         self._outputs.update(self._stepper.outputs())
