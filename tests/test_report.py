@@ -94,3 +94,21 @@ def test_diagram_and_plots_render_in_headless_chromium(report, tmp_path):
     assert len(boxes) > 5000, "the network diagram's blocks are not drawn"
     assert len(lines) > 300, "the signal plot is not drawn"
     assert boxes[:, 0].mean() < lines[:, 0].mean()  # the diagram comes first
+
+
+def test_report_command_of_a_failing_run_exits_1_and_still_writes(tmp_path, capsys):
+    model = tmp_path / "overspeed.yaml"
+    model.write_text("format_version: 2\nname: overspeed\nblocks:\n"
+                     "  throttle: {type: Constant, value: 1}\n"
+                     "  engine: {type: GenericEngine, maximum_speed: 3000 rpm,\n"
+                     "           speed_at_maximum_power: 2500 rpm,\n"
+                     "           inertia_type: specify_inertia_and_initial_velocity,\n"
+                     "           inertia: 0.1, initial_velocity: 2900 rpm}\n"
+                     "  ground: {type: MechanicalRotationalReference}\n"
+                     "connections: [[throttle.out, engine.T], [engine.B, ground.W]]\n"
+                     "simulation: {stop_time: 5}\n")
+    out = tmp_path / "overspeed.html"
+    assert cli.main(["report", str(model), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "maximum speed" in err.lower() and "report of the run up to the failure" in err
+    assert 'class="error"' in out.read_text(encoding="utf-8")
