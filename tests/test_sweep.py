@@ -139,3 +139,17 @@ def test_sweep_on_the_command_line(tmp_path, capsys):
     # usage errors
     assert cli.main(["sweep", str(model), "--vary", "nothing"]) == 2
     assert cli.main(["sweep", str(model), "--vary", "J.inertia=1", "--out", "x.txt"]) == 2
+
+
+def test_the_progress_bar_counts_finished_and_failed_variants():
+    import io
+
+    from drivetrain.analysis.sweep import Outcome, SweepProgress
+
+    stream = io.StringIO()
+    bar = SweepProgress(4, stream=stream)
+    bar.add([Outcome(0, {}, None, None, 0.1), Outcome(1, {}, None, "bad value", 0.1)])
+    assert stream.getvalue().endswith("2/4 variants, 1 failed ")
+    assert "[" + "#" * 15 + "." * 15 + "]" in stream.getvalue()
+    bar.close()
+    assert stream.getvalue().endswith("\r")
