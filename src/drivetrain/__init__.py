@@ -28,8 +28,9 @@ _LAZY = {
     "load": (".modelfile", "load"),
     "SimulationResult": (".results", "SimulationResult"),
     "Event": (".events", "Event"),
-    # the analysis functions join here once drivetrain/analysis/ provides them, e.g.
-    # "sweep": (".analysis.sweep", "sweep")
+    "sweep": (".analysis.sweep", "sweep"),
+    "linearize": (".analysis.linearize", "linearize"),
+    "fit": (".analysis.fit", "fit"),
 }
 
 __all__ = ["ConnectionError", "InitializationError", "ModelError",

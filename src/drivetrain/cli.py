@@ -132,6 +132,9 @@ def build_parser():
                           help="plot variables to <out stem>.png (may come before NAME)")
     examples.set_defaults(handler=command_examples, stop_time=None, solver=None, log=None,
                           output_interval=None, assignments=[])
+    from .analysis.commands import add_commands
+
+    add_commands(commands)
     return parser
 
 
