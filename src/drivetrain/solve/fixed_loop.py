@@ -75,6 +75,17 @@ def _lu_solve(a, b):
 
 
 @_jit
+def _method_rates(y, yp, y_start, yp_start, size, differential, trapezoidal):
+    """y' of the differential unknowns from the method: (y - y_n)/H, or 2 (y - y_n)/H - y'_n."""
+    for i in range(y.shape[0]):
+        if differential[i]:
+            if trapezoidal:
+                yp[i] = 2.0 * (y[i] - y_start[i]) / size - yp_start[i]
+            else:
+                yp[i] = (y[i] - y_start[i]) / size
+
+
+@_jit
 def _step(model, p, m, t_to, size, y_start, yp_start, y, yp, differential, trapezoidal,
           iterations, jac_rows, jac_cols, checked, work_r, work_jv, work_jm):
     """One step from (y_start, yp_start) over ``size`` to t_to, into y, yp.
@@ -88,12 +99,7 @@ def _step(model, p, m, t_to, size, y_start, yp_start, y, yp, differential, trape
         yp[i] = yp_start[i]
     worst = 0.0
     for _ in range(iterations):
-        for i in range(n):
-            if differential[i]:
-                if trapezoidal:
-                    yp[i] = 2.0 * (y[i] - y_start[i]) / size - yp_start[i]
-                else:
-                    yp[i] = (y[i] - y_start[i]) / size
+        _method_rates(y, yp, y_start, yp_start, size, differential, trapezoidal)
         _residual(model, t_to, y, yp, p, m, work_r)
         _jacobian(model, t_to, y, yp, p, m, cj, work_jv)
         work_jm[:, :] = 0.0
@@ -108,12 +114,8 @@ def _step(model, p, m, t_to, size, y_start, yp_start, y, yp, differential, trape
             y[i] += work_r[i]
             if checked[i]:
                 worst = max(worst, abs(work_r[i]) / (1.0 + abs(y[i])))
+    _method_rates(y, yp, y_start, yp_start, size, differential, trapezoidal)
     for i in range(n):
-        if differential[i]:
-            if trapezoidal:
-                yp[i] = 2.0 * (y[i] - y_start[i]) / size - yp_start[i]
-            else:
-                yp[i] = (y[i] - y_start[i]) / size
         if not (np.isfinite(y[i]) and np.isfinite(yp[i])):
             return -1
     return 1 if worst > UNCONVERGED else 0
@@ -273,5 +275,6 @@ def _interpreted(names, replacements):
 
 
 python_loop = _interpreted(
-    ["_lu_solve", "_changed", "_earliest_crossing", "_step", "_locate_root", "fixed_step_loop"],
+    ["_lu_solve", "_changed", "_earliest_crossing", "_method_rates", "_step", "_locate_root",
+     "fixed_step_loop"],
     {"_residual": _python_residual, "_jacobian": _python_jacobian, "_roots": _python_roots})
