@@ -124,3 +124,29 @@ def test_a_model_runs_the_same_with_and_without_machine_code(monkeypatch, jit_se
         # an undamped oscillator from rest position: w = 3 cos(omega t), omega = sqrt(k/J) = 2
         expected = 3.0 * np.cos(2.0 * result.time)
         assert np.max(np.abs(result["J.w"] - expected)) < 1e-4
+
+
+@pytest.mark.parametrize("solver", ["variable", "fixed"])
+def test_rows_up_to_a_non_finite_value_are_kept_on_both_solvers(solver):
+    # a torque that turns NaN at t = 0.5 s (sqrt of a negative number): the run stops there
+    # with the rows computed before, on the fixed-step solver too
+    import drivetrain as dt
+
+    model = dt.Model("nan")
+    model.add("f", "Expression", expression="sqrt(0.5 - t)", unit="N*m")
+    model.add("source", "IdealTorqueSource")
+    model.add("J", "Inertia", inertia=1.0)
+    model.add("ground", "MechanicalRotationalReference")
+    model.connect("f.out", "source.S")
+    model.connect("source.R", "J.I")
+    model.connect("source.C", "ground.W")
+    with pytest.raises(dt.SimulationError) as info:
+        model.simulate(stop_time=1.0, solver=solver, output_interval=0.01, fixed_step=0.01)
+    partial = info.value.partial_result
+    assert 0.48 <= partial.time[-1] <= 0.5 and len(partial.time) >= 49
+    assert np.all(np.isfinite(partial["J.w"]))
+    # J w' = sqrt(0.5 - t): w = (2/3) (0.5^1.5 - (0.5 - t)^1.5)
+    expected = 2.0 / 3.0 * (0.5 ** 1.5 - (0.5 - partial.time) ** 1.5)
+    assert np.max(np.abs(partial["J.w"] - expected)) < (1e-5 if solver == "variable" else 5e-3)
+    stopped = float(str(info.value).split("t = ")[1].split(" s")[0])
+    assert 0.45 <= stopped <= 0.5 + 1e-9

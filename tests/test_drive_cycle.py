@@ -136,8 +136,7 @@ def test_driver_brakes_when_the_car_is_too_fast():
     assert result["car.v"][-1] == pytest.approx(5.0, abs=1e-2)
 
 
-@pytest.mark.jit
-def test_example_vehicle_tracks_ftp75_within_2_kmh_rms(jit):
+def test_example_vehicle_tracks_ftp75_within_2_kmh_rms():
     model = dt.load(EXAMPLES / "vehicle_ftp75.yaml")
     result = model.simulate()
     error_kmh = 3.6 * result["driver.error"]

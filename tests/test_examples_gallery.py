@@ -22,7 +22,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 def test_the_gallery_lists_every_example_with_its_plot_and_variables():
     page = (GALLERY / "README.md").read_text(encoding="utf-8")
     sections = re.findall(r"^## (\S+)$", page, re.M)
-    assert sections == list(examples.names()) and len(sections) == 25
+    assert sections == list(examples.names()) and len(sections) == 26
     for name in examples.names():
         section = page.split(f"\n## {name}\n", 1)[1].split("\n## ", 1)[0]
         assert examples.description(name) in section

@@ -302,6 +302,11 @@ class Recorder:
         if self.progress is not None:
             self.progress(float(self.times[count - 1]))
 
+    def last(self):
+        """(t, y, y') of the last row."""
+        k = self.count - 1
+        return float(self.times[k]), self.ys[k].copy(), self.yps[k].copy()
+
     def add(self, t, y, yp):
         t = float(t)
         if self.count and t <= self.times[self.count - 1] + 1e-13 * (1.0 + abs(t)):

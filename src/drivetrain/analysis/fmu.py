@@ -206,7 +206,7 @@ class Stepper:
         atol = self.settings["absolute_tolerance"]
         run_variable(rt, recorder, stop, self.settings["relative_tolerance"], atol,
                      self.settings["max_step"], [stop], events)
-        rt.t0, rt.y, rt.yp = recorder.times[-1], recorder.ys[-1], recorder.yps[-1]
+        rt.t0, rt.y, rt.yp = recorder.last()
         self.t = rt.t0
 
     def outputs(self):

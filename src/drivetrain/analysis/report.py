@@ -132,8 +132,8 @@ def _plots(result, signals):
 def _events_table(result):
     if not result.events:
         return "<p>No events.</p>"
-    rows = [(f"{t:.9g}", block, what) for t, block, what in result.events]
-    return _table(("time [s]", "block", "change"), rows, numeric=(0,))
+    rows = [(f"{e.time:.9g}", e.block, e.change, e.cause) for e in result.events]
+    return _table(("time [s]", "block", "change", "cause"), rows, numeric=(0,))
 
 
 def _energy_table(result):

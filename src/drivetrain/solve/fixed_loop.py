@@ -44,10 +44,14 @@ def _roots(model, t, y, yp, p, m, out):
 
 
 @_jit
-def _lu_solve(a, b):
-    """Solve a x = b in place (b becomes x) by LU with partial pivoting; a is overwritten.
-    Returns False when a is singular."""
-    n = b.shape[0]
+def _lu_factor(a, pivots):
+    """LU with partial pivoting of a, in place (pivots: the row swapped in at each step).
+    Returns False when a is singular.
+
+    Model Jacobians are sparse: each elimination step updates only the columns where the pivot
+    row is nonzero, and only the rows below with a nonzero entry in the pivot column."""
+    n = a.shape[0]
+    columns = np.empty(n, dtype=np.int64)
     for k in range(n):
         pivot = k
         for i in range(k + 1, n):
@@ -55,22 +59,54 @@ def _lu_solve(a, b):
                 pivot = i
         if a[pivot, k] == 0.0 or not np.isfinite(a[pivot, k]):
             return False
+        pivots[k] = pivot
         if pivot != k:
             for j in range(n):
                 a[k, j], a[pivot, j] = a[pivot, j], a[k, j]
-            b[k], b[pivot] = b[pivot], b[k]
+        count = 0
+        for j in range(k + 1, n):
+            if a[k, j] != 0.0:
+                columns[count] = j
+                count += 1
         for i in range(k + 1, n):
             factor = a[i, k] / a[k, k]
+            a[i, k] = factor
             if factor != 0.0:
-                a[i, k] = factor
-                for j in range(k + 1, n):
+                for c in range(count):
+                    j = columns[c]
                     a[i, j] -= factor * a[k, j]
-                b[i] -= factor * b[k]
+    return True
+
+
+@_jit
+def _lu_apply(a, pivots, b):
+    """Solve with the factors of _lu_factor: b becomes x.  The factorisation swapped whole
+    rows (the multipliers too), so all the swaps apply to b before the forward substitution."""
+    n = b.shape[0]
+    for k in range(n):
+        pivot = pivots[k]
+        if pivot != k:
+            b[k], b[pivot] = b[pivot], b[k]
+    for k in range(n):
+        if b[k] != 0.0:
+            for i in range(k + 1, n):
+                if a[i, k] != 0.0:
+                    b[i] -= a[i, k] * b[k]
     for k in range(n - 1, -1, -1):
         total = b[k]
         for j in range(k + 1, n):
-            total -= a[k, j] * b[j]
+            if a[k, j] != 0.0:
+                total -= a[k, j] * b[j]
         b[k] = total / a[k, k]
+
+
+@_jit
+def _lu_solve(a, b):
+    """Solve a x = b in place (b becomes x; a is overwritten); False when a is singular."""
+    pivots = np.empty(b.shape[0], dtype=np.int64)
+    if not _lu_factor(a, pivots):
+        return False
+    _lu_apply(a, pivots, b)
     return True
 
 
@@ -275,6 +311,6 @@ def _interpreted(names, replacements):
 
 
 python_loop = _interpreted(
-    ["_lu_solve", "_changed", "_earliest_crossing", "_method_rates", "_step", "_locate_root",
+    ["_lu_factor", "_lu_apply", "_lu_solve", "_changed", "_earliest_crossing", "_method_rates", "_step", "_locate_root",
      "fixed_step_loop"],
     {"_residual": _python_residual, "_jacobian": _python_jacobian, "_roots": _python_roots})

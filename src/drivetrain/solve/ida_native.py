@@ -5,7 +5,10 @@ Jacobian and the roots; ``output_loop`` below, compiled by numba once per instal
 IDASolve for each output time and writes the rows into the recorder's arrays.  Python runs only
 when IDA stops: at a root, at a time event (IDA's stop time) or at the end of a stretch of rows.
 
-IDA leaves the algebraic unknowns that follow the states' rates (a damper's torque behind a
+The absolute tolerances of the algebraic unknowns that follow the states are the states'
+carried over by their gains (``Runtime.algebraic_tolerances``, at every restart), and the
+rows are then made consistent again (``_refine_row``).  IDA leaves the algebraic unknowns that
+follow the states' rates (a damper's torque behind a
 stiff spring, see ``compiler._follows_rates``) out of its local error test: their error is the
 states' error over the step, and testing it forces tiny steps for no gain in accuracy.  IDA's
 id vector marks exactly those as algebraic (``IDASetId``, ``IDASetSuppressAlg``); the id vector
@@ -17,6 +20,7 @@ import ctypes
 import numba
 import numpy as np
 
+from .fixed_loop import _jacobian, _lu_apply, _lu_factor, _residual
 from .native_calls import ida_solve
 from .sundials import CSC_MATRIX, IDA_NORMAL, library
 
@@ -26,11 +30,14 @@ MAX_STEPS = 100000  # steps IDA may take between two output times
 
 @numba.njit(cache=True)
 def output_loop(solve_address, memory, grid, start, stop, y_vector, yp_vector, y_data, yp_data,
-                times, ys, yps, row, tret):
+                times, ys, yps, row, tret, model, p, m, differential, refine, jac_rows, jac_cols):
     """IDASolve to grid[start], grid[start + 1], ... grid[stop - 1], one row each.
 
     Returns (next grid index, rows written so far, IDASolve's flag of the last call).  A call
-    that ends before its output time (a root, or the stop time) writes no row and returns."""
+    that ends before its output time (a root, or the stop time) writes no row and returns.
+    With ``refine`` each row's algebraic unknowns and rates are made consistent with its states
+    (``_refine_row``)."""
+    refinement = _row_refinement(y_data.shape[0] if refine else 0, jac_rows.shape[0])
     k = start
     while k < stop:
         tout = grid[k]
@@ -41,11 +48,66 @@ def output_loop(solve_address, memory, grid, start, stop, y_vector, yp_vector, y
             times[row] = tret[0]
             ys[row, :] = y_data
             yps[row, :] = yp_data
+            if refine:
+                _refine_row(refinement, model, tret[0], ys[row], yps[row], p, m, differential,
+                            jac_rows, jac_cols)
             row += 1
             k += 1
         if flag != 0:
             return k, row, flag
     return k, row, 0
+
+
+@numba.njit(cache=True)
+def _row_refinement(n, nonzeros):
+    """Work arrays of _refine_row: residual, two Jacobians, the matrix and its pivots, the
+    row before the step, and a flag whether the matrix holds factors."""
+    return (np.zeros(n), np.zeros(nonzeros), np.zeros(nonzeros), np.zeros((n, n)),
+            np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(n), np.zeros(1, dtype=np.bool_))
+
+
+@numba.njit(cache=True)
+def _refine_row(refinement, model, t, y, yp, p, m, differential, jac_rows, jac_cols):
+    """One Newton step on F(t, y, y') = 0 for the algebraic unknowns and the states' rates, the
+    states kept.  IDA interpolates every unknown between its steps, the algebraic ones to their
+    own (gain-scaled) tolerances; after this step they satisfy their equations with the states,
+    as they would at a step.  The matrix (dF/dz, dF/dx') is factored once and reused for the
+    following rows while the step still takes the residual down by a factor of a million; a row
+    whose matrix is singular is left as it is."""
+    r, j0, j1, matrix, pivots, y_before, yp_before, factored = refinement
+    n = y.shape[0]
+    y_before[:] = y
+    yp_before[:] = yp
+    _residual(model, t, y, yp, p, m, r)
+    before = np.max(np.abs(r))
+    if before == 0.0:
+        return
+    for attempt in range(2):
+        if not factored[0]:
+            _jacobian(model, t, y, yp, p, m, 0.0, j0)
+            _jacobian(model, t, y, yp, p, m, 1.0, j1)
+            matrix[:, :] = 0.0
+            for q in range(jac_rows.shape[0]):
+                column = jac_cols[q]
+                matrix[jac_rows[q], column] += j1[q] - j0[q] if differential[column] else j0[q]
+            factored[0] = _lu_factor(matrix, pivots)
+            if not factored[0]:
+                return
+        for i in range(n):
+            r[i] = -r[i]
+        _lu_apply(matrix, pivots, r)
+        for i in range(n):
+            if differential[i]:
+                yp[i] += r[i]
+            else:
+                y[i] += r[i]
+        _residual(model, t, y, yp, p, m, r)
+        if np.max(np.abs(r)) <= 1e-6 * before:
+            return
+        y[:] = y_before  # the factors are stale: once more with fresh ones
+        yp[:] = yp_before
+        _residual(model, t, y, yp, p, m, r)
+        factored[0] = False
 
 
 def _array(sundials, vector, n):
@@ -64,15 +126,18 @@ class NativeIDA:
         self.n_roots = compiled.sizes["roots"]
         self.context = s.context()
         self._vectors = [s.N_VNew_Serial(n, self.context) for _ in range(4)]
-        self.y_vector, self.yp_vector, tolerance_vector, id_vector = self._vectors
+        self.y_vector, self.yp_vector, self.tolerance_vector, id_vector = self._vectors
         self.y, self.yp = _array(s, self.y_vector, n), _array(s, self.yp_vector, n)
-        _array(s, tolerance_vector, n)[:] = atol
+        self.atol, self.rtol = atol, rtol
+        self.tolerances = _array(s, self.tolerance_vector, n)
+        self.tolerances[:] = atol
         _array(s, id_vector, n)[:] = np.where(compiled.follows_rates, 0.0, 1.0)
         self._keep = self._user_data(runtime)
         self.memory = s.IDACreate(self.context)
         self._check(s.IDAInit(self.memory, native.addresses["ida_residual"], runtime.t0,
                               self.y_vector, self.yp_vector), "IDAInit")
-        self._check(s.IDASVtolerances(self.memory, rtol, tolerance_vector), "IDASVtolerances")
+        self._check(s.IDASVtolerances(self.memory, rtol, self.tolerance_vector),
+                    "IDASVtolerances")
         s.IDASetUserData(self.memory, self._keep["user_data"].ctypes.data)
         s.IDASetId(self.memory, id_vector)
         s.IDASetSuppressAlg(self.memory, int(compiled.follows_rates.any()))
@@ -98,6 +163,11 @@ class NativeIDA:
         self._tret = np.zeros(1)
         self._counts = {"steps": 0, "nfev": 0, "njev": 0}
         self._solve_address = s.address("IDASolve")
+        addresses = native.addresses
+        self._model = np.array([addresses["residual"], addresses["jacobian"],
+                                addresses["roots"]], dtype=np.int64)
+        self._differential = compiled.differential.astype(np.bool_)
+        self.refine = False
 
     def _user_data(self, runtime):
         """The words the compiled adapters read (codegen/ida_callbacks.USER_DATA), and the
@@ -139,6 +209,10 @@ class NativeIDA:
         self.y[:], self.yp[:] = y, yp
         self._check(self.sundials.IDAReInit(self.memory, t, self.y_vector, self.yp_vector),
                     "IDAReInit")
+        self.tolerances[:] = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
+        self._check(self.sundials.IDASVtolerances(self.memory, self.rtol, self.tolerance_vector),
+                    "IDASVtolerances")
+        self.refine = bool(np.any(self.tolerances > self.atol))
 
     def advance(self, grid, start, stop, tstop, recorder):
         """Integrate over grid[start:stop] without passing tstop, recording the rows.
@@ -147,9 +221,12 @@ class NativeIDA:
         negative an IDA failure (``failure_message``)."""
         self.sundials.IDASetStopTime(self.memory, tstop)
         times, ys, yps = recorder.room(stop - start)
+        c = self.runtime.compiled
         index, rows, flag = output_loop(self._solve_address, self.memory, grid, start, stop,
                                         self.y_vector, self.yp_vector, self.y, self.yp, times, ys,
-                                        yps, recorder.count, self._tret)
+                                        yps, recorder.count, self._tret, self._model,
+                                        self.runtime.p, self.runtime.m, self._differential,
+                                        self.refine, c.jac_rows, c.jac_cols)
         recorder.commit(rows)
         return index, flag, float(self._tret[0])
 

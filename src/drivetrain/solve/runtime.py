@@ -13,6 +13,7 @@ from ..errors import SimulationError
 from .initialize import Problem, RedundantMusts, conflict, forward_substitution, solve_consistent
 
 MAX_MODE_ITERATIONS = 20
+LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this times the states'
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
 
 
@@ -214,6 +215,46 @@ class Runtime:
         if np.all(np.isfinite(rates)):
             yp[algebraic] = rates[algebraic]
         return y, yp
+
+    def algebraic_tolerances(self, t, y, yp, atol):
+        """Absolute tolerances with those of the algebraic unknowns carried over from the states
+        they follow.
+
+        An algebraic unknown z that follows the states x changes by dz = (dz/dx) dx, so an error
+        the states' tolerances allow shows in z magnified by that gain (a stiff spring's torque
+        k phi: by k).  Its tolerance is the gain times theirs, never below atol and at most
+        LOOSEST_ALGEBRAIC_TOLERANCE times it: with the states' own, z's error test demands far
+        more of the states than their tests do (a damper behind a stiff spring: 1,300,000
+        residual evaluations for one second instead of 400); without the bound, the states'
+        accuracy through a long run (a damping ratio read off the oscillation) suffers.
+        The gains, dz/dx = -(M^-1 F_x) restricted to z (M the index-1 matrix), are estimated on
+        three vectors of random signs scaled by the states' tolerances."""
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as spla
+
+        c = self.compiled
+        tolerances = np.array(atol, dtype=float)
+        states = np.flatnonzero(c.differential)
+        if states.size == 0 or states.size == self.n:
+            return tolerances
+        try:
+            solve = spla.splu(self._index1_matrix(t, y, yp)).solve
+        except RuntimeError:  # singular here: keep the tolerances as they are
+            return tolerances
+        j0 = self.jacobian(t, y, yp, 0.0)
+        on_states = c.differential[c.jac_cols]
+        state_column = np.cumsum(c.differential) - 1
+        f_x = sp.csc_matrix((j0[on_states], (c.jac_rows[on_states],
+                                             state_column[c.jac_cols[on_states]])),
+                            shape=(self.n, states.size))
+        signs = np.random.default_rng(7).choice([-1.0, 1.0], size=(states.size, 3))
+        change = solve(-(f_x @ (signs * tolerances[states, None])))
+        gains = np.max(np.abs(change), axis=1)
+        algebraic = ~c.differential
+        if np.all(np.isfinite(gains)):
+            loosest = LOOSEST_ALGEBRAIC_TOLERANCE * tolerances[algebraic]
+            tolerances[algebraic] = np.clip(gains[algebraic], tolerances[algebraic], loosest)
+        return tolerances
 
     def _index1_matrix(self, t, y, yp):
         """dF/dz for the algebraic unknowns z and dF/dx' for the differential ones x."""
