@@ -18,6 +18,11 @@ from a numeric model file: ``1e6`` and ``1e-3`` are numbers (YAML 1.1 would read
 ``on``/``off``/``yes``/``no`` stay text, ``010`` is ten and ``1:30`` is text.  Mapping keys are
 always read as text, duplicate keys are errors, and anchors, aliases and merge keys (``<<:``)
 work as usual, so one block's parameters can be reused by another.
+
+Reading is bounded (see ``limits``): the file size, the length of every text, the nesting
+depth, the values YAML aliases repeat, the blocks (with subsystems expanded) and the
+connections are capped, and an alias may not stand for a list or mapping that itself holds
+aliases (the way a few lines of YAML would otherwise expand to billions of values).
 """
 
 import difflib
@@ -25,7 +30,9 @@ import math
 import pathlib
 import re
 
+from . import limits
 from .errors import ModelError, ParameterError, StructureError
+from .limits import LimitError, shorten
 
 FORMAT_VERSION = 2
 TOP_LEVEL_KEYS = ("format_version", "name", "blocks", "connections", "simulation", "log",
@@ -76,6 +83,7 @@ def read_document(path):
     except OSError as problem:
         raise ModelFileError(f"{source}: cannot read the file ({problem.strerror or problem})") \
             from None
+    limits.check_count("bytes", len(raw), limits.MAX_FILE_BYTES, f"{source}: the file holds")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as problem:
@@ -86,8 +94,40 @@ def read_document(path):
         raise ModelFileError(f"{source}: the file is empty; a model file needs at least "
                              "format_version and blocks")
     if file.suffix.lower() == ".json":
-        return _parse_json(text, source)
+        data = _parse_json(text, source)
+        _check_plain_data(data, source)
+        return data
     return _parse_yaml(text, source)
+
+
+_TOO_DEEP = (f"the file nests too deeply to be a model file (lists and mappings more than "
+             f"{limits.MAX_NESTING} levels deep, the limit)")
+
+
+def _check_plain_data(data, source):
+    """The nesting and text limits on parsed JSON (YAML is checked while it is composed)."""
+    pending = [(data, 1)]
+    while pending:
+        value, depth = pending.pop()
+        if isinstance(value, str):
+            _check_text(value, source)
+            continue
+        if not isinstance(value, (list, dict)):
+            continue
+        if depth > limits.MAX_NESTING:
+            raise LimitError(f"{source}: {_TOO_DEEP}")
+        items = value.items() if isinstance(value, dict) else ((None, v) for v in value)
+        for key, item in items:
+            if key is not None:
+                _check_text(key, source)
+            pending.append((item, depth + 1))
+
+
+def _check_text(text, where):
+    if len(text) > limits.MAX_TEXT_LENGTH:
+        raise LimitError(f"{where}: a text of {limits.count(len(text))} characters "
+                         f"({shorten(text, 30)}) is longer than the limit of "
+                         f"{limits.count(limits.MAX_TEXT_LENGTH)}")
 
 
 def _parse_json(text, source):
@@ -124,6 +164,10 @@ def _parse_yaml(text, source):
 
     try:
         return yaml.load(text, Loader=_yaml_loader())  # noqa: S506 - a SafeLoader subclass
+    except _BeyondLimit as problem:
+        mark = problem.problem_mark
+        raise LimitError(f"{source}, line {mark.line + 1}, column {mark.column + 1}: "
+                         f"{problem.problem}") from None
     except yaml.MarkedYAMLError as problem:
         mark = problem.problem_mark or problem.context_mark
         what = problem.problem or problem.context or "invalid YAML"
@@ -149,20 +193,86 @@ def _one_line(text):
 
 
 _LOADER = None
+_BeyondLimit = None
 
 
 def _yaml_loader():
     """A SafeLoader with YAML 1.2 core scalars, text keys and duplicate-key errors (built once)."""
-    global _LOADER
+    global _LOADER, _BeyondLimit
     if _LOADER is not None:
         return _LOADER
     import yaml
     from yaml.constructor import ConstructorError
 
+    class BeyondLimit(yaml.MarkedYAMLError):
+        """A YAML file beyond one of the reading limits (at ``problem_mark``)."""
+
+    _BeyondLimit = BeyondLimit
+
     bool_tag, int_tag = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:int"
     float_tag, merge_tag = "tag:yaml.org,2002:float", "tag:yaml.org,2002:merge"
 
     class Loader(yaml.SafeLoader):
+        def __init__(self, stream):
+            super().__init__(stream)
+            self.depth = 0             # lists and mappings open around the node composed now
+            self.aliases = 0           # aliases composed so far
+            self.repeated = 0          # values the aliases stand for, in total
+            self.holding_aliases = set()   # ids of the collections that contain an alias
+            self.sizes = {}            # id of an aliased collection -> values it holds
+
+        def compose_node(self, parent, index):
+            """PyYAML's composition, with the limits checked as each node arrives."""
+            event = self.peek_event()
+            if isinstance(event, yaml.AliasEvent):
+                node = self.anchors.get(event.anchor)
+                if node is not None:
+                    self.check_alias(node, event)
+                    self.aliases += 1
+                return super().compose_node(parent, index)
+            if isinstance(event, yaml.ScalarEvent):
+                if len(event.value) > limits.MAX_TEXT_LENGTH:
+                    raise BeyondLimit(None, None, f"a text of {limits.count(len(event.value))} "
+                                      f"characters is longer than the limit of "
+                                      f"{limits.count(limits.MAX_TEXT_LENGTH)}",
+                                      event.start_mark)
+                return super().compose_node(parent, index)
+            if self.depth >= limits.MAX_NESTING:
+                raise BeyondLimit(None, None, _TOO_DEEP, event.start_mark)
+            self.depth += 1
+            before = self.aliases
+            try:
+                node = super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
+            if self.aliases > before:
+                self.holding_aliases.add(id(node))
+            return node
+
+        def check_alias(self, node, event):
+            """An alias may repeat a value or an alias-free list or mapping, within a budget."""
+            name = event.anchor
+            if isinstance(node, yaml.ScalarNode):
+                size = 1
+            elif node.end_mark is None:
+                raise BeyondLimit(None, None, f"alias *{name} stands for the list or mapping "
+                                  "it is part of", event.start_mark)
+            elif id(node) in self.holding_aliases:
+                raise BeyondLimit(None, None, f"alias *{name} stands for a list or mapping "
+                                  "that itself contains aliases; aliases of such values are "
+                                  "not allowed (they can expand beyond any memory)",
+                                  event.start_mark)
+            else:
+                size = self.sizes.get(id(node))
+                if size is None:
+                    size = self.sizes[id(node)] = _node_count(node)
+            self.repeated += size
+            if self.repeated > limits.MAX_ALIAS_EXPANSION:
+                raise BeyondLimit(None, None, f"the aliases up to *{name} repeat "
+                                  f"{limits.count(self.repeated)} values, more than the limit "
+                                  f"of {limits.count(limits.MAX_ALIAS_EXPANSION)}",
+                                  event.start_mark)
+
         def construct_mapping(self, node, deep=False):
             if not isinstance(node, yaml.MappingNode):
                 raise ConstructorError(None, None, f"expected a mapping, found {node.id}",
@@ -226,6 +336,18 @@ def _yaml_loader():
     return Loader
 
 
+def _node_count(node):
+    """The number of nodes in an alias-free YAML node tree (counted without recursion)."""
+    total, pending = 0, [node]
+    while pending:
+        current = pending.pop()
+        total += 1
+        if isinstance(current.value, list):
+            for item in current.value:
+                pending.extend(item if isinstance(item, tuple) else (item,))
+    return total
+
+
 # ---- plain data -> Model --------------------------------------------------------------------
 def _close(name, candidates, n=1):
     if not isinstance(name, str):
@@ -242,10 +364,10 @@ def _kind(value):
     if isinstance(value, list):
         return "a list"
     if isinstance(value, str):
-        return f"the text {value!r}"
+        return f"the text {shorten(value)}"
     if value is None:
         return "nothing"
-    return f"{value!r}"
+    return shorten(value)
 
 
 class _Reader:
@@ -257,6 +379,10 @@ class _Reader:
         self.definitions = {}       # subsystem name -> raw mapping
         self.built = {}             # subsystem name -> Network, or None when it has problems
         self.building = []          # subsystem names being built (to find cycles)
+        self.sizes = {}             # subsystem name -> blocks in one use of it (expanded)
+        self.depths = {}            # subsystem name -> how deep subsystems nest in it
+        self.blocks_made = 0        # blocks created so far, each subsystem use by its size
+        self.connection_count = 0
         self._types = None
 
     # -- problems --
@@ -333,7 +459,7 @@ class _Reader:
                 f"first with 'drivetrain update {self.source} -o NEW.yaml', then load NEW.yaml")
         if isinstance(version, bool) or version != FORMAT_VERSION:
             raise ModelFileError(
-                f"{self.source}: format_version {version!r} is not supported; this drivetrain "
+                f"{self.source}: format_version {shorten(version)} is not supported; this drivetrain "
                 f"reads format_version {FORMAT_VERSION} (and 1 through 'drivetrain update')")
 
     # -- subsystems --
@@ -361,7 +487,7 @@ class _Reader:
 
     def subsystem(self, name):
         """The Network of subsystem ``name`` (built once), or None when it has problems."""
-        from .core.network import Network
+        from .core.network import Network, SubsystemInstance
 
         if name in self.built:
             return self.built[name]
@@ -369,9 +495,11 @@ class _Reader:
             cycle = " -> ".join(self.building[self.building.index(name):] + [name])
             raise StructureError(f"subsystem cycle {cycle}: a subsystem cannot contain itself")
         where = f"subsystem {name!r}"
+        self.check_depth(len(self.building) + 1, where)
         body = self.definitions[name]
         before = len(self.errors)
         failed = set()
+        network = None
         self.building.append(name)
         try:
             if not isinstance(body, dict):
@@ -392,9 +520,20 @@ class _Reader:
                     self.ports(network, body.get("ports"), name, failed)
         finally:
             self.building.pop()
+        if network is not None:
+            inner = [block.type_name() for block in network.blocks.values()
+                     if isinstance(block, SubsystemInstance)]
+            self.sizes[name] = len(network.blocks) - len(inner) + sum(self.sizes[n] for n in inner)
+            self.depths[name] = 1 + max((self.depths[n] for n in inner), default=0)
+            self.check_depth(self.depths[name], where)
         broken = len(self.errors) > before or failed
         self.built[name] = None if broken else network
         return self.built[name]
+
+    def check_depth(self, depth, where):
+        if depth > limits.MAX_SUBSYSTEM_DEPTH:
+            raise LimitError(f"{self.source}: {where}: subsystems nest more than "
+                             f"{limits.MAX_SUBSYSTEM_DEPTH} deep, the limit")
 
     def ports(self, network, data, subsystem, failed):
         where = f"subsystem {subsystem!r}, ports"
@@ -481,6 +620,7 @@ class _Reader:
                 self.fail(f"is a use of subsystem {type_name!r}, which takes no parameters; got "
                           f"{', '.join(map(repr, values))}", where, cls=ParameterError)
                 return False
+            self.count_blocks(self.sizes[type_name], where)
             try:
                 network.add(name, definition)
             except ModelError as error:
@@ -490,6 +630,7 @@ class _Reader:
         cls = self.block_class(type_name, where)
         if cls is None:
             return False
+        self.count_blocks(1, where)
         try:
             block = network.add(name, cls)
         except ModelError as error:
@@ -509,6 +650,14 @@ class _Reader:
                 self.problem(error, inside)
                 ok = False
         return ok
+
+    def count_blocks(self, number, where):
+        """Count ``number`` more blocks; beyond the limit reading stops at once."""
+        self.blocks_made += number
+        if self.blocks_made > limits.MAX_BLOCKS:
+            raise LimitError(f"{self.source}: {where}: the file makes more than "
+                             f"{limits.count(limits.MAX_BLOCKS)} blocks (each use of a "
+                             "subsystem counts its blocks), the limit")
 
     def block_class(self, type_name, where):
         known = self.library_types()
@@ -538,6 +687,9 @@ class _Reader:
             self.fail(f"expected a list of connections (each a list of 'block.PORT'), got "
                       f"{_kind(data)}", where)
             return
+        self.connection_count += len(data)
+        limits.check_count("connections", self.connection_count, limits.MAX_CONNECTIONS,
+                           f"{self.source}: {where}: the file holds")
         for number, line in enumerate(data, start=1):
             here = f"{where}, entry {number}"
             if not isinstance(line, list) or not all(isinstance(p, str) for p in line):

@@ -7,6 +7,7 @@ a network into leaf components with dotted paths, conserving nodes and signal ne
 
 import difflib
 
+from .. import limits
 from ..errors import ConnectionError, ModelError, ParameterError, StructureError
 from .component import NAME_PATTERN, Component, Composite
 
@@ -109,9 +110,36 @@ class SubsystemInstance:
 
 
 def copy_network(network):
+    """A copy of ``network`` whose blocks can be changed without changing the original.
+
+    Made level by level with a list of networks still to copy (not by ``copy.deepcopy``, whose
+    recursion depth grows with the nesting of subsystems); each block is copied on its own."""
     import copy
 
-    return copy.deepcopy(network)
+    top = _empty_copy(network)
+    pending = [(network, top)]
+    while pending:
+        source, target = pending.pop()
+        for name, block in source.blocks.items():
+            if isinstance(block, SubsystemInstance):
+                clone = copy.copy(block)
+                clone.definition = _empty_copy(block.definition)
+                pending.append((block.definition, clone.definition))
+            else:
+                clone = copy.deepcopy(block)
+            target.blocks[name] = clone
+    return top
+
+
+def _empty_copy(network):
+    """A copy of ``network`` without its blocks (connections and exposed ports copied)."""
+    import copy
+
+    clone = copy.copy(network)
+    clone.blocks = {}
+    clone.connections = list(network.connections)
+    clone.exposed = {port: list(inner) for port, inner in network.exposed.items()}
+    return clone
 
 
 def block_label(block):
@@ -200,6 +228,9 @@ def _endpoints(network, prefix, text):
 
 
 def _collect(network, prefix, flat, groups, ancestry):
+    if len(ancestry) > limits.MAX_SUBSYSTEM_DEPTH + 1:  # the model, then each subsystem
+        raise limits.LimitError(f"{prefix.rstrip('.')[:80]}...: subsystems nest more than "
+                                f"{limits.MAX_SUBSYSTEM_DEPTH} deep")
     for name, block in network.blocks.items():
         path = prefix + name
         if isinstance(block, SubsystemInstance):
