@@ -34,7 +34,7 @@ MAX_SUBSYSTEM_DEPTH = 100
 """Deepest nesting of subsystems inside subsystems (each use copies what it holds, so the
 work of reading grows with the square of the depth)."""
 
-MAX_OUTPUT_ROWS = 10_000_000
+MAX_OUTPUT_ROWS = 1_000_000
 """Most result rows a simulation may ask for: (stop_time - start_time) / output_interval, or
 per fixed_step on the fixed-step solver without an output_interval."""
 

@@ -15,6 +15,7 @@ import numbers
 
 import numpy as np
 
+from .. import limits
 from ..errors import InitializationError, ModelError
 from .network import Network, flatten
 
@@ -140,6 +141,9 @@ class Model(Network):
 
 
 def output_grid(start, stop, interval):
+    """The output times after ``start``: every ``interval`` up to ``stop``, and ``stop``.
+
+    ``validate_settings`` has bounded their number by ``limits.MAX_OUTPUT_ROWS``."""
     count = int(math.floor((stop - start) / interval + 1e-9))
     grid = [start + k * interval for k in range(1, count + 1)]
     if not grid or grid[-1] < stop - 1e-12 * max(1.0, abs(stop)):
@@ -164,6 +168,25 @@ def _positive(settings, key, allow_none=False):
     settings[key] = float(value)
 
 
+def _check_rows(settings):
+    """The number of result rows the settings ask for is within ``limits.MAX_OUTPUT_ROWS``:
+    one per output_interval, or per fixed_step on the fixed-step solver without one."""
+    span = settings["stop_time"] - settings["start_time"]
+    interval, what, note = settings["output_interval"], "output_interval", ""
+    if interval is None and settings["solver"] == "fixed":
+        interval, what = settings["fixed_step"], "fixed_step"
+        note = " (without an output_interval every step is a row)"
+    if interval is None:
+        return
+    rows = span / interval
+    if not rows <= limits.MAX_OUTPUT_ROWS:
+        shown = f"{rows:.3g}" if math.isfinite(rows) else "too many"
+        raise limits.LimitError(
+            f"simulation: {what} {interval:g} s from start_time {settings['start_time']:g} s to "
+            f"stop_time {settings['stop_time']:g} s makes {shown} result rows, more than the "
+            f"limit of {limits.count(limits.MAX_OUTPUT_ROWS)}{note}; use a larger {what}")
+
+
 def validate_settings(settings):
     if settings["solver"] not in SOLVERS:
         raise ModelError(f"simulation: solver {settings['solver']!r} is not valid; "
@@ -181,6 +204,7 @@ def validate_settings(settings):
     if settings["stop_time"] <= start:
         raise ModelError(f"simulation: stop_time ({settings['stop_time']:g} s) must be after "
                          f"start_time ({start:g} s)")
+    _check_rows(settings)
     iterations = settings["nonlinear_iterations"]
     if isinstance(iterations, bool) or not isinstance(iterations, numbers.Integral) or iterations < 1:
         raise ModelError(f"simulation: nonlinear_iterations must be a whole number >= 1, got "

@@ -282,49 +282,127 @@ def _initial_label(initial):
 
 def constraint_matrix(runtime, t, y, yp):
     """Dense dF/d(y, y'_differential) at a point."""
+    return constraint_rows(runtime, t, y, yp).toarray()
+
+
+def independent_musts(runtime, t, y, yp, musts):
+    """Split the required initial values into independent ones and ones implied by them.
+
+    A required value is implied when its row (its derivative with respect to y and the
+    differential y') is a combination of the equations' rows, the active switched
+    constraints' rows and the rows of the required values kept before it."""
+    import scipy.sparse as sp
+
+    c = runtime.compiled
+    equations = constraint_rows(runtime, t, y, yp)
+    columns = equations.shape[1]
+    active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
+    select = np.isin(c.sw_rows, active)
+    position = -np.ones(max(len(runtime.switched(t, y, yp)), 1), dtype=int)
+    position[active] = np.arange(active.size)
+    switched = sp.csr_matrix((runtime.switched_jacobian(t, y, yp)[select],
+                              (position[c.sw_rows[select]], c.sw_cols[select])),
+                             shape=(active.size, columns))
+    musts = np.asarray(musts, dtype=int)
+    select = np.isin(c.fix_rows, musts)
+    position = -np.ones(max(len(runtime.fixings(t, y, yp)), 1), dtype=int)
+    position[musts] = np.arange(musts.size)
+    required = sp.csr_matrix((runtime.fixings_jacobian(t, y, yp)[select],
+                              (position[c.fix_rows[select]], c.fix_cols[select])),
+                             shape=(musts.size, columns))
+    independent = independent_rows(sp.vstack([equations, switched]), required)
+    if independent is None:
+        raise InitializationError(
+            f"at t = {t:g} s the equations are singular even before initial values are applied "
+            "(a redundant constraint or a locked set that fixes the same motion twice)")
+    return ([int(k) for k, keep in zip(musts, independent) if keep],
+            [int(k) for k, keep in zip(musts, independent) if not keep])
+
+
+def independent_rows(base, candidates):
+    """Which rows of ``candidates`` (sparse) are independent of the rows of ``base`` (sparse,
+    of full row rank) and of the candidate rows kept before them; None when ``base`` itself
+    does not have full row rank.
+
+    The rows fall apart into groups that share no column (free inertias, separate shafts),
+    found as the connected components of the rows' and columns' graph; each group is decided
+    on its own: an orthonormal basis of its base rows (a pivoted QR, which also gives their
+    rank), then each candidate row in turn is kept when what is left of it after subtracting
+    its projection onto the basis is more than round-off, and that rest joins the basis.  The
+    work grows with the sizes of the groups, not with the cube of the whole system."""
+    import scipy.linalg
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    base_count, candidate_count = base.shape[0], candidates.shape[0]
+    rows = sp.vstack([base, candidates]).tocsr()
+    rows.eliminate_zeros()
+    count = base_count + candidate_count
+    graph = sp.bmat([[None, rows], [rows.T, None]]).tocsr()
+    _, labels = connected_components(graph, directed=False)
+    row_groups = _group_by(labels[:count])
+    column_groups = _group_by(labels[count:])
+    local = np.zeros(count + rows.shape[1], dtype=int)  # a row's or column's place in its group
+    for group in row_groups.values():
+        local[group] = np.arange(group.size)
+    for group in column_groups.values():
+        local[count + group] = np.arange(group.size)
+    entries = rows.tocoo()
+    entry_groups = _group_by(labels[entries.row])
+    independent = np.zeros(candidate_count, dtype=bool)
+    for label, members in row_groups.items():
+        cols = column_groups.get(label, np.zeros(0, dtype=int))
+        block = np.zeros((members.size, cols.size))
+        at = entry_groups.get(label, np.zeros(0, dtype=int))
+        np.add.at(block, (local[entries.row[at]], local[count + entries.col[at]]),
+                  entries.data[at])
+        is_base = members < base_count
+        basis = np.zeros((0, cols.size))
+        scale = 0.0
+        if is_base.any():
+            equations = block[is_base]
+            if equations.shape[0] > equations.shape[1]:
+                return None
+            q, r, _ = scipy.linalg.qr(equations.T, mode="economic", pivoting=True)
+            diagonal = np.abs(np.diag(r))
+            scale = diagonal[0] if diagonal.size else 0.0
+            if np.any(diagonal <= scale * max(block.shape) * np.finfo(float).eps):
+                return None
+            basis = q.T
+        for index, row in zip(members[~is_base] - base_count, block[~is_base]):
+            rest = row - basis.T @ (basis @ row)
+            rest -= basis.T @ (basis @ rest)  # once more, against round-off
+            size = np.linalg.norm(rest)
+            tolerance = max(scale, np.linalg.norm(row)) * max(block.shape) * np.finfo(float).eps
+            if size > tolerance:
+                independent[index] = True
+                basis = np.vstack([basis, rest / size])
+    return independent
+
+
+def _group_by(labels):
+    """{label: the indices with that label, ascending}."""
+    order = np.argsort(labels, kind="stable")
+    starts = np.flatnonzero(np.diff(labels[order])) + 1
+    return {int(labels[group[0]]): group for group in np.split(order, starts) if group.size}
+
+
+def constraint_rows(runtime, t, y, yp):
+    """dF/d(y, y'_differential) at a point, as a sparse matrix."""
+    import scipy.sparse as sp
+
     c = runtime.compiled
     n = c.n
     diff = np.flatnonzero(c.differential)
     j0 = runtime.jacobian(t, y, yp, 0.0)
     j1 = runtime.jacobian(t, y, yp, 1.0) - j0
-    A = np.zeros((n, n + diff.size))
-    np.add.at(A, (c.jac_rows, c.jac_cols), j0)
     position = -np.ones(n, dtype=int)
     position[diff] = n + np.arange(diff.size)
     keep = position[c.jac_cols] >= 0
-    np.add.at(A, (c.jac_rows[keep], position[c.jac_cols[keep]]), j1[keep])
-    return A
-
-
-def independent_musts(runtime, t, y, yp, musts):
-    """Split the required initial values into independent ones and ones implied by them."""
-    c = runtime.compiled
-    A = constraint_matrix(runtime, t, y, yp)
-    active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
-    if active.size:
-        sw_j = runtime.switched_jacobian(t, y, yp)
-        rows = np.zeros((active.size, A.shape[1]))
-        for r, k in enumerate(active):
-            select = c.sw_rows == k
-            np.add.at(rows[r], c.sw_cols[select], sw_j[select])
-        A = np.vstack([A, rows])
-    if np.linalg.matrix_rank(A) < A.shape[0]:
-        raise InitializationError(
-            f"at t = {t:g} s the equations are singular even before initial values are applied "
-            "(a redundant constraint or a locked set that fixes the same motion twice)")
-    fix_j = runtime.fixings_jacobian(t, y, yp)
-    rows, kept, dropped = [A], [], []
-    for k in musts:
-        row = np.zeros((1, A.shape[1]))
-        select = c.fix_rows == k
-        np.add.at(row[0], c.fix_cols[select], fix_j[select])
-        trial = np.vstack(rows + [row])
-        if np.linalg.matrix_rank(trial) < trial.shape[0]:
-            dropped.append(k)
-        else:
-            rows.append(row)
-            kept.append(k)
-    return kept, dropped
+    return sp.csr_matrix((np.concatenate([j0, j1[keep]]),
+                          (np.concatenate([c.jac_rows, c.jac_rows[keep]]),
+                           np.concatenate([c.jac_cols, position[c.jac_cols[keep]]]))),
+                         shape=(n, n + diff.size))
 
 
 def conflict(runtime, k, kept):
