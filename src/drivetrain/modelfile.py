@@ -163,11 +163,11 @@ def _parse_yaml(text, source):
     import yaml
 
     try:
-        return yaml.load(text, Loader=_yaml_loader())  # noqa: S506 - a SafeLoader subclass
+        return _load_yaml(text)
     except _BeyondLimit as problem:
-        mark = problem.problem_mark
+        mark = problem.mark
         raise LimitError(f"{source}, line {mark.line + 1}, column {mark.column + 1}: "
-                         f"{problem.problem}") from None
+                         f"{problem.message}") from None
     except yaml.MarkedYAMLError as problem:
         mark = problem.problem_mark or problem.context_mark
         what = problem.problem or problem.context or "invalid YAML"
@@ -188,33 +188,58 @@ def _parse_yaml(text, source):
         raise ModelFileError(f"{source}: the YAML nests too deeply to be a model file") from None
 
 
+def _load_yaml(text):
+    """The data of a YAML text, parsed by libyaml where available.  A syntax error is worded
+    by the pure-Python parser, whose messages quote the offending character, when the text is
+    small enough to be read a second time."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_yaml_loader(fast=True))  # noqa: S506 - safe, see below
+    except (yaml.scanner.ScannerError, yaml.parser.ParserError, yaml.reader.ReaderError):
+        if len(text) > DETAILED_ERRORS_BYTES:
+            raise
+        yaml.load(text, Loader=_yaml_loader(fast=False))  # noqa: S506 - raises its own words
+        raise
+
+
 def _one_line(text):
     return " ".join(str(text).split())
 
 
-_LOADER = None
-_BeyondLimit = None
+DETAILED_ERRORS_BYTES = 256 * 1024
+_LOADERS = {}
 
 
-def _yaml_loader():
-    """A SafeLoader with YAML 1.2 core scalars, text keys and duplicate-key errors (built once)."""
-    global _LOADER, _BeyondLimit
-    if _LOADER is not None:
-        return _LOADER
+class _BeyondLimit(Exception):
+    """A YAML file beyond one of the reading limits: ``message`` and ``mark`` (where)."""
+
+    def __init__(self, message, mark):
+        super().__init__(message)
+        self.message, self.mark = message, mark
+
+
+def _yaml_loader(fast=True):
+    """A safe YAML loader (PyYAML's safe constructor: no Python objects) with YAML 1.2 core
+    scalars, text keys, duplicate-key errors and the reading limits (built once).  ``fast``:
+    libyaml's event parser where PyYAML has it, else the pure-Python one."""
+    if fast in _LOADERS:
+        return _LOADERS[fast]
     import yaml
     from yaml.constructor import ConstructorError
 
-    class BeyondLimit(yaml.MarkedYAMLError):
-        """A YAML file beyond one of the reading limits (at ``problem_mark``)."""
-
-    _BeyondLimit = BeyondLimit
+    parser = _event_parser(fast)
 
     bool_tag, int_tag = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:int"
     float_tag, merge_tag = "tag:yaml.org,2002:float", "tag:yaml.org,2002:merge"
 
-    class Loader(yaml.SafeLoader):
+    class Loader(yaml.composer.Composer, parser, yaml.constructor.SafeConstructor,
+                 yaml.resolver.Resolver):
         def __init__(self, stream):
-            super().__init__(stream)
+            parser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
             self.depth = 0             # lists and mappings open around the node composed now
             self.aliases = 0           # aliases composed so far
             self.repeated = 0          # values the aliases stand for, in total
@@ -232,13 +257,13 @@ def _yaml_loader():
                 return super().compose_node(parent, index)
             if isinstance(event, yaml.ScalarEvent):
                 if len(event.value) > limits.MAX_TEXT_LENGTH:
-                    raise BeyondLimit(None, None, f"a text of {limits.count(len(event.value))} "
-                                      f"characters is longer than the limit of "
-                                      f"{limits.count(limits.MAX_TEXT_LENGTH)}",
-                                      event.start_mark)
+                    raise _BeyondLimit(f"a text of {limits.count(len(event.value))} "
+                                       f"characters is longer than the limit of "
+                                       f"{limits.count(limits.MAX_TEXT_LENGTH)}",
+                                       event.start_mark)
                 return super().compose_node(parent, index)
             if self.depth >= limits.MAX_NESTING:
-                raise BeyondLimit(None, None, _TOO_DEEP, event.start_mark)
+                raise _BeyondLimit(_TOO_DEEP, event.start_mark)
             self.depth += 1
             before = self.aliases
             try:
@@ -255,23 +280,23 @@ def _yaml_loader():
             if isinstance(node, yaml.ScalarNode):
                 size = 1
             elif node.end_mark is None:
-                raise BeyondLimit(None, None, f"alias *{name} stands for the list or mapping "
-                                  "it is part of", event.start_mark)
+                raise _BeyondLimit(f"alias *{name} stands for the list or mapping "
+                                   "it is part of", event.start_mark)
             elif id(node) in self.holding_aliases:
-                raise BeyondLimit(None, None, f"alias *{name} stands for a list or mapping "
-                                  "that itself contains aliases; aliases of such values are "
-                                  "not allowed (they can expand beyond any memory)",
-                                  event.start_mark)
+                raise _BeyondLimit(f"alias *{name} stands for a list or mapping "
+                                   "that itself contains aliases; aliases of such values are "
+                                   "not allowed (they can expand beyond any memory)",
+                                   event.start_mark)
             else:
                 size = self.sizes.get(id(node))
                 if size is None:
                     size = self.sizes[id(node)] = _node_count(node)
             self.repeated += size
             if self.repeated > limits.MAX_ALIAS_EXPANSION:
-                raise BeyondLimit(None, None, f"the aliases up to *{name} repeat "
-                                  f"{limits.count(self.repeated)} values, more than the limit "
-                                  f"of {limits.count(limits.MAX_ALIAS_EXPANSION)}",
-                                  event.start_mark)
+                raise _BeyondLimit(f"the aliases up to *{name} repeat "
+                                   f"{limits.count(self.repeated)} values, more than the limit "
+                                   f"of {limits.count(limits.MAX_ALIAS_EXPANSION)}",
+                                   event.start_mark)
 
         def construct_mapping(self, node, deep=False):
             if not isinstance(node, yaml.MappingNode):
@@ -332,8 +357,29 @@ def _yaml_loader():
         list("-+0123456789."))
     Loader.add_constructor(int_tag, Loader.construct_yaml_int)
     Loader.add_constructor(float_tag, Loader.construct_yaml_float)
-    _LOADER = Loader
+    _LOADERS[fast] = Loader
     return Loader
+
+
+def _event_parser(fast):
+    """The YAML event parser: libyaml's (CParser) when ``fast`` and PyYAML was built with it,
+    several times faster than the pure-Python one; the nodes are composed in Python either
+    way, so that the limits are checked as they arrive."""
+    import yaml
+
+    try:
+        if not fast:
+            raise ImportError("the pure-Python parser is asked for")
+        from yaml._yaml import CParser
+    except ImportError:
+        class PythonParser(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser):
+            def __init__(self, stream):
+                yaml.reader.Reader.__init__(self, stream)
+                yaml.scanner.Scanner.__init__(self)
+                yaml.parser.Parser.__init__(self)
+
+        return PythonParser
+    return CParser
 
 
 def _node_count(node):

@@ -94,24 +94,26 @@ def dimensionality(unit_text, where="unit"):
 
 def si_factor(unit_text, where="unit"):
     """Factor and offset that convert a value in ``unit_text`` to SI: si = factor * x + offset."""
-    return _si_factor(unit_text.strip(), where)
+    parse_unit(unit_text, where)  # the error for an unknown unit names ``where``
+    try:
+        factor, offset = _si_factor(unit_text.strip())
+    except (OverflowError, ZeroDivisionError, ValueError) as problem:
+        raise ParameterError(f"{where}: unit {shorten(unit_text)} cannot be converted to SI "
+                             f"({problem})") from None
+    if not (math.isfinite(factor) and math.isfinite(offset)) or factor == 0.0:
+        raise ParameterError(f"{where}: unit {shorten(unit_text)} cannot be converted to SI "
+                             "(its factor overflows)")
+    return factor, offset
 
 
 @functools.lru_cache(maxsize=512)
-def _si_factor(unit_text, where):
-    unit = parse_unit(unit_text, where)
+def _si_factor(unit_text):
+    """(factor, offset) of a known unit, cached by its text (not by where it is used)."""
     ureg = registry()
-    try:
-        zero = ureg.Quantity(0.0, unit).to_base_units()
-        one = ureg.Quantity(1.0, unit).to_base_units()
-        factor, offset = float(one.magnitude - zero.magnitude), float(zero.magnitude)
-    except (OverflowError, ZeroDivisionError, ValueError) as problem:
-        raise ParameterError(f"{where}: unit {unit_text!r} cannot be converted to SI "
-                             f"({problem})") from None
-    if not (math.isfinite(factor) and math.isfinite(offset)) or factor == 0.0:
-        raise ParameterError(f"{where}: unit {unit_text!r} cannot be converted to SI "
-                             "(its factor overflows)")
-    return factor, offset
+    unit = _unit(unit_text)
+    zero = ureg.Quantity(0.0, unit).to_base_units()
+    one = ureg.Quantity(1.0, unit).to_base_units()
+    return float(one.magnitude - zero.magnitude), float(zero.magnitude)
 
 
 def same_dimension(unit_a, unit_b, where="unit"):
