@@ -141,7 +141,9 @@ def test_simulation_error_writes_partial_results(tmp_path):
     code, stdout, err = drivetrain("run", path, "--out", out)
     expect_problem((code, stdout, err), 1, "fixed-step solver diverged", "results up to t =",
                    prefix=path)
-    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    first = out.read_text().splitlines()[0]
+    assert first.startswith("# stopped: ") and "fixed-step solver diverged" in first
+    data = np.loadtxt(out, delimiter=",", skiprows=2)
     assert data.shape[0] > 100 and data[-1, 0] < 1000
     assert np.all(np.isfinite(data))
     variable = drivetrain("run", path, "--solver", "variable", "--out", tmp_path / "v.csv")

@@ -44,7 +44,54 @@ class Failed(Exception):
 
 
 # ---- entry point ----------------------------------------------------------------------------
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, as SIGINT raises KeyboardInterrupt: files being
+    written are cleaned up on the way out (exit status 143; 130 for SIGINT)."""
+
+
 def main(argv=None):
+    with _signals_and_warnings():
+        return _main(argv)
+
+
+@contextlib.contextmanager
+def _signals_and_warnings():
+    """For one command: SIGTERM raises ``Terminated``; our own warnings print as one line
+    ``drivetrain: warning: ...``; other packages' warnings go to logging (logger
+    ``drivetrain.warnings``), shown only with DRIVETRAIN_DEBUG=1."""
+    import logging
+    import signal
+    import threading
+
+    def terminate(signum, frame):
+        raise Terminated()
+
+    package = os.path.dirname(os.path.abspath(__file__)) + os.sep
+    log = logging.getLogger("drivetrain.warnings")
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if os.path.abspath(filename).startswith(package):
+            print(f"drivetrain: warning: {_one_line(message)}", file=sys.stderr)
+        else:
+            log.warning("%s: %s (%s, line %s)", category.__name__, message, filename, lineno)
+
+    if os.environ.get("DRIVETRAIN_DEBUG"):
+        logging.basicConfig(level=logging.DEBUG)
+    elif not log.handlers:
+        log.addHandler(logging.NullHandler())
+        log.propagate = False
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, terminate) if main_thread else None
+    shown, warnings.showwarning = warnings.showwarning, show
+    try:
+        yield
+    finally:
+        warnings.showwarning = shown
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv):
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -67,9 +114,10 @@ def main(argv=None):
     except ModelError as problem:
         _print_lines(problem_lines(problem, getattr(args, "model", None)))
         return MODEL_ERROR
-    except KeyboardInterrupt:
-        print("drivetrain: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        terminated = isinstance(stop, Terminated)
+        print(f"drivetrain: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
+        return 143 if terminated else 130
     except BrokenPipeError:  # e.g. `drivetrain blocks | head`
         try:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - keep Python's exit flush quiet
@@ -184,6 +232,9 @@ def check_output_options(args):
     """Usage errors of --out/--format, found before the model is even read."""
     if args.format and not args.out:
         raise UsageError("--format needs --out FILE")
+    if args.out and os.path.isdir(args.out):
+        raise UsageError(f"--out {args.out!r} is a directory; give a file name, such as "
+                         f"{os.path.join(args.out, 'results.csv')!r}")
     return output_format(args.out, args.format) if args.out else None
 
 

@@ -5,6 +5,9 @@ what would be valid.  A command-line user sees the message only, never a traceba
 """
 
 
+COMPLETED, FAILED = "completed", "failed"  # the status of a SimulationResult
+
+
 class ModelError(Exception):
     """Base of every error caused by a model, its parameters or its simulation."""
 
@@ -29,9 +32,13 @@ class SimulationError(ModelError):
     """The simulation stopped before its stop time.
 
     ``partial_result`` holds the results up to the time of the failure (or None when nothing
-    could be computed).
+    could be computed); its ``status`` is then "failed" and its ``message`` this error's text,
+    which the result files record.
     """
 
     def __init__(self, message, partial_result=None):
         super().__init__(message)
         self.partial_result = partial_result
+        if partial_result is not None:
+            partial_result.status = FAILED
+            partial_result.message = " ".join(str(message).split())

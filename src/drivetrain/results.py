@@ -11,6 +11,9 @@ import os
 
 import numpy as np
 
+from .atomic import atomic_path
+from .errors import COMPLETED
+
 
 class SimulationResult:
     def __init__(self, time, names, units, values, events, stats, energy=None, modes=None):
@@ -23,6 +26,8 @@ class SimulationResult:
         self.stats = dict(stats)
         self._energy = energy
         self.modes = modes or {}         # mode column name -> array of values
+        self.status = COMPLETED          # or FAILED: the run stopped early (see ``message``)
+        self.message = ""                # why a failed run stopped (the SimulationError's text)
 
     def __getitem__(self, name):
         if name == "time":
@@ -58,21 +63,24 @@ class SimulationResult:
         return frame
 
     def to_csv(self, path):
-        """Write the contract's CSV (time first, SI units), atomically."""
+        """Write the contract's CSV (time first, SI units), atomically.
+
+        The results of a failed run start with a comment line ``# stopped: <why>``."""
         header = ",".join(["time"] + self.names)
         data = np.column_stack([self.time, self._values]) if self.names else self.time[:, None]
-        temporary = f"{path}.tmp{os.getpid()}"
-        with open(temporary, "w", encoding="utf-8") as handle:
+        with atomic_path(path) as temporary, open(temporary, "w", encoding="utf-8") as handle:
+            if self.status != COMPLETED:
+                handle.write(f"# stopped: {self.message}\n")
             handle.write(header + "\n")
             np.savetxt(handle, data, delimiter=",", fmt="%.17g")
-        os.replace(temporary, path)
         return path
 
     def to_parquet(self, path):
         """Write the same columns as the CSV to a Parquet file (pyarrow), atomically.
 
         The unit of every column is kept in the file's schema metadata under
-        ``drivetrain.units`` (a JSON mapping of column name to unit)."""
+        ``drivetrain.units`` (a JSON mapping of column name to unit); the results of a failed
+        run hold why it stopped under ``drivetrain.stopped``."""
         import json
 
         import pyarrow as pa
@@ -82,34 +90,28 @@ class SimulationResult:
         units = {"time": "s", **{name: self.units[name] for name in self.names}}
         metadata = dict(table.schema.metadata or {})
         metadata[b"drivetrain.units"] = json.dumps(units).encode("utf-8")
+        if self.status != COMPLETED:
+            metadata[b"drivetrain.stopped"] = self.message.encode("utf-8")
         table = table.replace_schema_metadata(metadata)
-        temporary = f"{path}.tmp{os.getpid()}"
-        try:
+        with atomic_path(path) as temporary:
             pq.write_table(table, temporary)
-            os.replace(temporary, path)
-        finally:
-            if os.path.exists(temporary):
-                os.remove(temporary)
         return path
 
     def to_mat(self, path):
         """Write the same columns as the CSV to a MATLAB .mat file, atomically.
 
         Each column is a column vector; a variable name replaces "." with "__"
-        (``J1.w`` -> ``J1__w``); ``time`` is the time in s."""
+        (``J1.w`` -> ``J1__w``); ``time`` is the time in s.  The results of a failed run hold
+        why it stopped in the text variable ``stopped``."""
         import scipy.io
 
         columns = {"time": self.time.reshape(-1, 1)}
         for name in self.names:
             columns[name.replace(".", "__")] = np.asarray(self[name], dtype=float).reshape(-1, 1)
-        temporary = f"{path}.tmp{os.getpid()}"
-        try:
-            with open(temporary, "wb") as handle:
-                scipy.io.savemat(handle, columns, do_compression=True, oned_as="column")
-            os.replace(temporary, path)
-        finally:
-            if os.path.exists(temporary):
-                os.remove(temporary)
+        if self.status != COMPLETED:
+            columns["stopped"] = self.message
+        with atomic_path(path) as temporary, open(temporary, "wb") as handle:
+            scipy.io.savemat(handle, columns, do_compression=True, oned_as="column")
         return path
 
     def plot(self, *names, path=None):
