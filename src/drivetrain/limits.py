@@ -24,10 +24,11 @@ MAX_ALIAS_EXPANSION = 100_000
 """Most values YAML aliases may repeat in total (each alias counts the values it stands for)."""
 
 # ---- the model ------------------------------------------------------------------------------
-MAX_BLOCKS = 200_000
-"""Most blocks after subsystems are expanded (every use of a subsystem counts its blocks)."""
+MAX_BLOCKS = 50_000
+"""Most blocks a file may make: each block, and each use of a subsystem counted as itself
+plus everything it holds (every use is a copy; a 20,000-block model is well inside)."""
 
-MAX_CONNECTIONS = 200_000
+MAX_CONNECTIONS = 100_000
 """Most connection lines in one file (the model and its subsystem definitions together)."""
 
 MAX_SUBSYSTEM_DEPTH = 100

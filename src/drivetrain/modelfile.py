@@ -425,7 +425,7 @@ class _Reader:
         self.definitions = {}       # subsystem name -> raw mapping
         self.built = {}             # subsystem name -> Network, or None when it has problems
         self.building = []          # subsystem names being built (to find cycles)
-        self.sizes = {}             # subsystem name -> blocks in one use of it (expanded)
+        self.sizes = {}             # subsystem name -> blocks and subsystem uses in one use of it
         self.depths = {}            # subsystem name -> how deep subsystems nest in it
         self.blocks_made = 0        # blocks created so far, each subsystem use by its size
         self.connection_count = 0
@@ -569,7 +569,7 @@ class _Reader:
         if network is not None:
             inner = [block.type_name() for block in network.blocks.values()
                      if isinstance(block, SubsystemInstance)]
-            self.sizes[name] = len(network.blocks) - len(inner) + sum(self.sizes[n] for n in inner)
+            self.sizes[name] = len(network.blocks) + sum(self.sizes[n] for n in inner)
             self.depths[name] = 1 + max((self.depths[n] for n in inner), default=0)
             self.check_depth(self.depths[name], where)
         broken = len(self.errors) > before or failed

@@ -57,9 +57,9 @@ def check_unit_text(text, where):
     ``limits.MAX_UNIT_LENGTH``, or with a power whose exponent is not a plain number of at most
     ``limits.MAX_POWER``, a power of a power, or a power of a bracket that holds a power."""
     if len(text) > limits.MAX_UNIT_LENGTH:
-        raise limits.LimitError(f"{where}: a unit of {limits.count(len(text))} characters "
-                                f"({shorten(text, 30)}) is longer than the limit of "
-                                f"{limits.MAX_UNIT_LENGTH}")
+        raise ParameterError(f"{where}: a unit of {limits.count(len(text))} characters "
+                             f"({shorten(text, 30)}) is longer than the limit of "
+                             f"{limits.MAX_UNIT_LENGTH}")
     for power in POWER.finditer(text):
         exponent = EXPONENT.match(text, power.end())
         problem = None

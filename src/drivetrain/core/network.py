@@ -113,32 +113,26 @@ def copy_network(network):
     """A copy of ``network`` whose blocks can be changed without changing the original.
 
     Made level by level with a list of networks still to copy (not by ``copy.deepcopy``, whose
-    recursion depth grows with the nesting of subsystems); each block is copied on its own."""
-    import copy
-
-    top = _empty_copy(network)
-    pending = [(network, top)]
+    recursion depth grows with the nesting of subsystems, and which is slow); every block and
+    subsystem use is copied with dicts, lists and sets of its own (its parameter values,
+    connections, ...), whose contents (numbers, tuples, texts) are never changed in place."""
+    top = _copy_object(network)
+    pending = [top]
     while pending:
-        source, target = pending.pop()
-        for name, block in source.blocks.items():
+        target = pending.pop()
+        target.blocks = {name: _copy_object(block) for name, block in target.blocks.items()}
+        for block in target.blocks.values():
             if isinstance(block, SubsystemInstance):
-                clone = copy.copy(block)
-                clone.definition = _empty_copy(block.definition)
-                pending.append((block.definition, clone.definition))
-            else:
-                clone = copy.deepcopy(block)
-            target.blocks[name] = clone
+                block.definition = _copy_object(block.definition)
+                pending.append(block.definition)
     return top
 
 
-def _empty_copy(network):
-    """A copy of ``network`` without its blocks (connections and exposed ports copied)."""
-    import copy
-
-    clone = copy.copy(network)
-    clone.blocks = {}
-    clone.connections = list(network.connections)
-    clone.exposed = {port: list(inner) for port, inner in network.exposed.items()}
+def _copy_object(thing):
+    """A copy of ``thing`` with a copy of each dict, list and set it holds (one level deep)."""
+    clone = object.__new__(type(thing))
+    clone.__dict__.update({key: value.copy() if isinstance(value, (dict, list, set)) else value
+                           for key, value in vars(thing).items()})
     return clone
 
 
