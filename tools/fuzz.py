@@ -197,9 +197,12 @@ def make_case(seed, index, examples):
         for _ in range(rng.choice([1, 1, 2, 3])):
             changes.append(mutate_data(rng, data))
         as_json = rng.random() < 0.1
-        text = json.dumps(data, default=str) if as_json else yaml.safe_dump(
-            data, sort_keys=False, allow_unicode=True, width=1000)
         suffix = ".json" if as_json else ".yaml"
+        try:
+            text = json.dumps(data, default=str) if as_json else yaml.safe_dump(
+                data, sort_keys=False, allow_unicode=True, width=1000)
+        except RecursionError:  # PyYAML's dumper recurses; JSON text is YAML too
+            text = json.dumps(data, default=str)
     else:
         suffix = ".yaml"
     if rng.random() < 0.3:

@@ -137,7 +137,7 @@ def _parse_json(text, source):
         mapping = {}
         for key, value in items:
             if key in mapping:
-                raise ModelFileError(f"{source}: duplicate key {key!r} in one JSON object")
+                raise ModelFileError(f"{source}: duplicate key {shorten(key)} in one JSON object")
             mapping[key] = value
         return mapping
 
@@ -311,7 +311,7 @@ def _yaml_loader(fast=True):
                                            "or mapping", key_node.start_mark)
                 if key_node.value in seen:
                     raise ConstructorError(
-                        None, None, f"duplicate key {key_node.value!r} (first given on line "
+                        None, None, f"duplicate key {shorten(key_node.value)} (first given on line "
                         f"{seen[key_node.value]})", key_node.start_mark)
                 seen[key_node.value] = key_node.start_mark.line + 1
             self.flatten_mapping(node)
@@ -476,7 +476,7 @@ class _Reader:
         self.version(data)
         for key in data:
             if key not in TOP_LEVEL_KEYS:
-                self.fail(f"unknown key {key!r}{_close(key, TOP_LEVEL_KEYS)}; valid: "
+                self.fail(f"unknown key {shorten(key)}{_close(key, TOP_LEVEL_KEYS)}; valid: "
                           f"{', '.join(TOP_LEVEL_KEYS)}")
         name = data.get("name", pathlib.Path(self.source).stem)
         if not isinstance(name, str) or not name.strip():
@@ -518,13 +518,13 @@ class _Reader:
             return
         known = self.library_types()
         for name, body in data.items():
-            where = f"subsystem {name!r}"
+            where = f"subsystem {shorten(name)}"
             if not NAME.fullmatch(name):
-                self.fail(f"{name!r} is not a valid name; use letters, digits and _, not "
+                self.fail(f"{shorten(name)} is not a valid name; use letters, digits and _, not "
                           "starting with a digit", where)
                 continue
             if name in known:
-                self.fail(f"{name!r} is also a library block type; give the subsystem another "
+                self.fail(f"{shorten(name)} is also a library block type; give the subsystem another "
                           "name", where)
                 continue
             self.definitions[name] = body
@@ -540,7 +540,7 @@ class _Reader:
         if name in self.building:
             cycle = " -> ".join(self.building[self.building.index(name):] + [name])
             raise StructureError(f"subsystem cycle {cycle}: a subsystem cannot contain itself")
-        where = f"subsystem {name!r}"
+        where = f"subsystem {shorten(name)}"
         self.check_depth(len(self.building) + 1, where)
         body = self.definitions[name]
         before = len(self.errors)
@@ -555,7 +555,7 @@ class _Reader:
             else:
                 for key in body:
                     if key not in SUBSYSTEM_KEYS:
-                        self.fail(f"unknown key {key!r}{_close(key, SUBSYSTEM_KEYS)}; valid: "
+                        self.fail(f"unknown key {shorten(key)}{_close(key, SUBSYSTEM_KEYS)}; valid: "
                                   f"{', '.join(SUBSYSTEM_KEYS)}", where)
                 network = Network(name)
                 if "blocks" not in body:
@@ -582,7 +582,7 @@ class _Reader:
                              f"{limits.MAX_SUBSYSTEM_DEPTH} deep, the limit")
 
     def ports(self, network, data, subsystem, failed):
-        where = f"subsystem {subsystem!r}, ports"
+        where = f"subsystem {shorten(subsystem)}, ports"
         if data is None:
             return
         if not isinstance(data, dict):
@@ -590,9 +590,9 @@ class _Reader:
                       f"list of them), got {_kind(data)}", where)
             return
         for port, inner in data.items():
-            here = f"subsystem {subsystem!r}, port {port!r}"
+            here = f"subsystem {shorten(subsystem)}, port {shorten(port)}"
             if not PORT_NAME.fullmatch(port):
-                self.fail(f"{port!r} is not a valid port name; use letters, digits, _, + and -",
+                self.fail(f"{shorten(port)} is not a valid port name; use letters, digits, _, + and -",
                           here)
                 continue
             targets = [inner] if isinstance(inner, str) else inner
@@ -619,7 +619,7 @@ class _Reader:
     def network(self, network, blocks, connections, subsystem):
         """Add ``blocks`` and ``connections`` to ``network`` (the model or a subsystem); returns
         the names of the blocks that could not be added."""
-        inside = f"subsystem {subsystem!r}" if subsystem else None
+        inside = f"subsystem {shorten(subsystem)}" if subsystem else None
         failed = set()
         if not isinstance(blocks, dict) or not blocks:
             got = "an empty mapping" if blocks == {} else _kind(blocks)
@@ -634,9 +634,9 @@ class _Reader:
 
     def block(self, network, name, body, inside):
         """Add one block; False when it has a problem (already recorded)."""
-        where = ", ".join(([inside] if inside else []) + [f"block {name!r}"])
+        where = ", ".join(([inside] if inside else []) + [f"block {shorten(name)}"])
         if not NAME.fullmatch(name):
-            self.fail(f"{name!r} is not a valid block name; use letters, digits and _, not "
+            self.fail(f"{shorten(name)} is not a valid block name; use letters, digits and _, not "
                       "starting with a digit", where)
             return False
         if not isinstance(body, dict):
@@ -663,7 +663,7 @@ class _Reader:
             if definition is None:
                 return False  # its own problems are reported already
             if values:
-                self.fail(f"is a use of subsystem {type_name!r}, which takes no parameters; got "
+                self.fail(f"is a use of subsystem {shorten(type_name)}, which takes no parameters; got "
                           f"{', '.join(map(repr, values))}", where, cls=ParameterError)
                 return False
             self.count_blocks(self.sizes[type_name], where)
@@ -712,7 +712,7 @@ class _Reader:
             close = difflib.get_close_matches(type_name, candidates, n=3)
             hint = (f"; did you mean {', '.join(close)}?" if close
                     else "; 'drivetrain blocks' lists the block types")
-            self.fail(f"unknown block type {type_name!r}{hint}", where)
+            self.fail(f"unknown block type {shorten(type_name)}{hint}", where)
             return None
         from .library import catalog
 
@@ -721,7 +721,7 @@ class _Reader:
         except ModelError as error:
             self.problem(error)
         except Exception as problem:  # a block module that does not import
-            self.fail(f"block type {type_name!r} cannot be loaded ({type(problem).__name__}: "
+            self.fail(f"block type {shorten(type_name)} cannot be loaded ({type(problem).__name__}: "
                       f"{problem})", where)
         return None
 
@@ -763,7 +763,7 @@ class _Reader:
         for key, value in data.items():
             where = f"simulation, {key}" if isinstance(key, str) else "simulation"
             if key not in SIMULATION_DEFAULTS:
-                self.fail(f"unknown setting {key!r}{_close(key, SIMULATION_DEFAULTS)}; valid: "
+                self.fail(f"unknown setting {shorten(key)}{_close(key, SIMULATION_DEFAULTS)}; valid: "
                           f"{', '.join(SIMULATION_DEFAULTS)}", "simulation")
                 continue
             if key in CHOICE_SETTINGS:

@@ -17,6 +17,7 @@ import numpy as np
 
 from .. import limits
 from ..errors import InitializationError, ModelError
+from ..limits import shorten
 from .network import Network, flatten
 
 SIMULATION_DEFAULTS = {
@@ -164,7 +165,7 @@ def _positive(settings, key, allow_none=False):
         return
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not _finite(value) \
             or value <= 0:
-        raise ModelError(f"simulation: {key} must be a number greater than zero, got {value!r}")
+        raise ModelError(f"simulation: {key} must be a number greater than zero, got {shorten(value)}")
     settings[key] = float(value)
 
 
@@ -189,10 +190,10 @@ def _check_rows(settings):
 
 def validate_settings(settings):
     if settings["solver"] not in SOLVERS:
-        raise ModelError(f"simulation: solver {settings['solver']!r} is not valid; "
+        raise ModelError(f"simulation: solver {shorten(settings['solver'])} is not valid; "
                          f"valid: {', '.join(SOLVERS)}")
     if settings["local_solver"] not in LOCAL_SOLVERS:
-        raise ModelError(f"simulation: local_solver {settings['local_solver']!r} is not valid; "
+        raise ModelError(f"simulation: local_solver {shorten(settings['local_solver'])} is not valid; "
                          f"valid: {', '.join(LOCAL_SOLVERS)}")
     for key in ("stop_time", "relative_tolerance", "absolute_tolerance", "fixed_step"):
         _positive(settings, key)
@@ -200,7 +201,7 @@ def validate_settings(settings):
         _positive(settings, key, allow_none=True)
     start = settings["start_time"]
     if isinstance(start, bool) or not isinstance(start, numbers.Real) or not _finite(start):
-        raise ModelError(f"simulation: start_time must be a number, got {start!r}")
+        raise ModelError(f"simulation: start_time must be a number, got {shorten(start)}")
     if settings["stop_time"] <= start:
         raise ModelError(f"simulation: stop_time ({settings['stop_time']:g} s) must be after "
                          f"start_time ({start:g} s)")
@@ -208,5 +209,5 @@ def validate_settings(settings):
     iterations = settings["nonlinear_iterations"]
     if isinstance(iterations, bool) or not isinstance(iterations, numbers.Integral) or iterations < 1:
         raise ModelError(f"simulation: nonlinear_iterations must be a whole number >= 1, got "
-                         f"{iterations!r}")
+                         f"{shorten(iterations)}")
     return settings

@@ -9,6 +9,7 @@ import difflib
 
 from .. import limits
 from ..errors import ConnectionError, ModelError, ParameterError, StructureError
+from ..limits import shorten
 from .component import NAME_PATTERN, Component, Composite
 
 
@@ -43,7 +44,7 @@ class Network:
         if len(ports) == 1 and isinstance(ports[0], (list, tuple)):
             ports = tuple(ports[0])
         if len(ports) < 2:
-            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got {ports!r}")
+            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got {shorten(ports)}")
         for port in ports:
             self._check_port(port)
         self.connections.append(tuple(ports))
@@ -56,20 +57,20 @@ class Network:
 
     def _check_port(self, text, what="connection"):
         if not isinstance(text, str) or "." not in text:
-            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got {text!r}")
+            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got {shorten(text)}")
         block_name, port = text.split(".", 1)
         if block_name not in self.blocks:
             close = difflib.get_close_matches(block_name, list(self.blocks), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConnectionError(f"{self.name}: {what} {text!r} names unknown block "
-                                  f"{block_name!r}{hint}")
+            raise ConnectionError(f"{self.name}: {what} {shorten(text)} names unknown "
+                                  f"block {shorten(block_name)}{hint}")
         names = port_names(self.blocks[block_name])
         if port not in names:
             close = difflib.get_close_matches(port, names, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             block = self.blocks[block_name]
             raise ConnectionError(
-                f"{block_label(block)}: no port {port!r}{hint}; ports: {', '.join(names) or 'none'}")
+                f"{block_label(block)}: no port {shorten(port)}{hint}; ports: {', '.join(names) or 'none'}")
 
     # ---- parameters ----------------------------------------------------------------------
     def block_at(self, path):
@@ -82,7 +83,7 @@ class Network:
                 close = difflib.get_close_matches(part, list(blocks), n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 where = ".".join(parts[:depth]) or self.name
-                raise ParameterError(f"{where}: no block {part!r}{hint}")
+                raise ParameterError(f"{where}: no block {shorten(part)}{hint}")
             block = blocks[part]
             network = block.definition if isinstance(block, SubsystemInstance) else None
         return block
@@ -90,7 +91,7 @@ class Network:
     def set(self, path, value):
         """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files)."""
         if not isinstance(path, str) or "." not in path:
-            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {path!r}")
+            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {shorten(path)}")
         block_path, parameter = path.rsplit(".", 1)
         block = self.block_at(block_path)
         if isinstance(block, SubsystemInstance):
@@ -152,7 +153,7 @@ def resolve_type(block_type, where):
     if isinstance(block_type, type) and issubclass(block_type, Component):
         return block_type
     if not isinstance(block_type, str):
-        raise ModelError(f"{where}: a block type is a type name, got {block_type!r}")
+        raise ModelError(f"{where}: a block type is a type name, got {shorten(block_type)}")
     return catalog.load(block_type, where)
 
 

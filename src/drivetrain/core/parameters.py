@@ -12,6 +12,7 @@ import math
 
 from ..errors import ParameterError
 from .. import units
+from ..limits import shorten
 
 
 class Rule:
@@ -127,11 +128,11 @@ class Param:
                     shown = value if not self.is_vector else list(values)
                     element = f" (element {i + 1})" if self.is_vector else ""
                     raise ParameterError(
-                        f"{where}: {self.description} {rule.text}{element}, got {shown!r}"
+                        f"{where}: {self.description} {rule.text}{element}, got {shorten(shown)}"
                         f"{'' if isinstance(value, str) else ' ' + self.unit}")
         if self.increasing and any(b <= a for a, b in zip(values, values[1:])):
             raise ParameterError(f"{where}: {self.description} must be strictly increasing, "
-                                 f"got {list(values)!r}")
+                                 f"got {shorten(list(values))}")
         return si
 
     def default_si(self, where):
@@ -169,7 +170,7 @@ class Choice:
                 close = difflib.get_close_matches(value, self.options, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ParameterError(
-                f"{where}: {value!r} is not an option{hint}; valid: {', '.join(self.options)}")
+                f"{where}: {shorten(value)} is not an option{hint}; valid: {', '.join(self.options)}")
         return value
 
     def describe(self):
@@ -209,7 +210,7 @@ class Text:
 
     def parse(self, value, where):
         if not isinstance(value, str):
-            raise ParameterError(f"{where}: expected a text, got {value!r}")
+            raise ParameterError(f"{where}: expected a text, got {shorten(value)}")
         if self.check is not None:
             self.check(value, where)
         return value
