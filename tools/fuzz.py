@@ -18,7 +18,8 @@ worker process with a watchdog: a case that takes longer than ``--timeout`` seco
     leftover files   temporary files (``*.tmp*``) left beside the result file
     long messages    a message line longer than 1,000 characters
 
-Cases that are not clean errors or accepted are kept (with what they printed) in ``--keep``.
+Cases that are not clean errors or accepted, or that leave files or print long lines, are kept
+(with what they printed) in ``--keep``.
 The same seed gives the same cases.  Set DRIVETRAIN_JIT=0 to skip numba compilation.
 """
 
@@ -351,9 +352,9 @@ def record(counts, case, kind, answer, keep):
     left = [path.name for path in folder.iterdir() if ".tmp" in path.name]
     if left:
         counts["leftover files"] += 1
-    if any(len(line) > LONG_LINE for line in answer["err"].splitlines()):
-        counts["long messages"] += 1
-    if verdict not in ("clean errors", "accepted") or left:
+    long = any(len(line) > LONG_LINE for line in answer["err"].splitlines())
+    counts["long messages"] += long
+    if verdict not in ("clean errors", "accepted") or left or long:
         target = pathlib.Path(keep) / f"{case['command']}-{case['seed']}-{case['index']}"
         target.mkdir(parents=True, exist_ok=True)
         shutil.copy(case["model"], target / case["model"].name)

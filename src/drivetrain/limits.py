@@ -11,8 +11,8 @@ A ``LimitError`` names the limit, the value that was found and, where known, the
 from .errors import ModelError
 
 # ---- the file -------------------------------------------------------------------------------
-MAX_FILE_BYTES = 16 * 1024 * 1024
-"""Largest model file read (16 MiB; a 20,000-block model is about 1 MiB)."""
+MAX_FILE_BYTES = 4 * 1024 * 1024
+"""Largest model file read (4 MiB; a 20,000-block model is about 1.3 MiB)."""
 
 MAX_TEXT_LENGTH = 10_000
 """Longest text value or key, in characters (an Expression, a unit, a name)."""

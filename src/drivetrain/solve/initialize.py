@@ -297,19 +297,11 @@ def independent_musts(runtime, t, y, yp, musts):
     equations = constraint_rows(runtime, t, y, yp)
     columns = equations.shape[1]
     active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
-    select = np.isin(c.sw_rows, active)
-    position = -np.ones(max(len(runtime.switched(t, y, yp)), 1), dtype=int)
-    position[active] = np.arange(active.size)
-    switched = sp.csr_matrix((runtime.switched_jacobian(t, y, yp)[select],
-                              (position[c.sw_rows[select]], c.sw_cols[select])),
-                             shape=(active.size, columns))
+    switched = _selected_rows(active, len(runtime.switched(t, y, yp)), c.sw_rows, c.sw_cols,
+                              runtime.switched_jacobian(t, y, yp), columns)
     musts = np.asarray(musts, dtype=int)
-    select = np.isin(c.fix_rows, musts)
-    position = -np.ones(max(len(runtime.fixings(t, y, yp)), 1), dtype=int)
-    position[musts] = np.arange(musts.size)
-    required = sp.csr_matrix((runtime.fixings_jacobian(t, y, yp)[select],
-                              (position[c.fix_rows[select]], c.fix_cols[select])),
-                             shape=(musts.size, columns))
+    required = _selected_rows(musts, len(runtime.fixings(t, y, yp)), c.fix_rows, c.fix_cols,
+                              runtime.fixings_jacobian(t, y, yp), columns)
     independent = independent_rows(sp.vstack([equations, switched]), required)
     if independent is None:
         raise InitializationError(
@@ -378,6 +370,18 @@ def independent_rows(base, candidates):
                 independent[index] = True
                 basis = np.vstack([basis, rest / size])
     return independent
+
+
+def _selected_rows(chosen, count, rows, cols, values, columns):
+    """The rows ``chosen`` (of ``count``) of a Jacobian given by its entries, as a sparse
+    matrix with one row per chosen index, in their order."""
+    import scipy.sparse as sp
+
+    select = np.isin(rows, chosen)
+    position = -np.ones(max(count, 1), dtype=int)
+    position[chosen] = np.arange(chosen.size)
+    return sp.csr_matrix((values[select], (position[rows[select]], cols[select])),
+                         shape=(chosen.size, columns))
 
 
 def _group_by(labels):
