@@ -202,14 +202,39 @@ def make_case(seed, index, examples):
         try:
             text = json.dumps(data, default=str) if as_json else yaml.safe_dump(
                 data, sort_keys=False, allow_unicode=True, width=1000)
-        except RecursionError:  # PyYAML's dumper recurses; JSON text is YAML too
-            text = json.dumps(data, default=str)
+        except RecursionError:  # both dumpers recurse; JSON text is YAML too
+            text = flow_text(data)
     else:
         suffix = ".yaml"
     if rng.random() < 0.3:
         text, change = mutate_text(rng, text)
         changes.append(change)
     return text, suffix, f"{name}: {', '.join(changes) or 'unchanged'}"
+
+
+class _Token(str):
+    """Text that ``flow_text`` writes as it is."""
+
+
+def flow_text(data):
+    """The JSON text of ``data`` (which is also YAML), written without recursion."""
+    out, pending = [], [data]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, _Token):
+            out.append(item)
+        elif isinstance(item, (dict, list)):
+            pairs = item.items() if isinstance(item, dict) else ((None, v) for v in item)
+            parts = []
+            for number, (key, value) in enumerate(pairs):
+                parts.append(_Token("," * (number > 0) + (
+                    json.dumps(str(key)) + ":" if key is not None else "")))
+                parts.append(value)
+            brackets = "{}" if isinstance(item, dict) else "[]"
+            pending.extend(reversed([_Token(brackets[0])] + parts + [_Token(brackets[1])]))
+        else:
+            out.append(json.dumps(item, default=str))
+    return "".join(out)
 
 
 def load_examples(names=None):
