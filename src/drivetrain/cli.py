@@ -25,6 +25,7 @@ import warnings
 
 from . import __version__
 from .errors import ModelError
+from .limits import shorten
 
 OK, MODEL_ERROR, USAGE_ERROR = 0, 1, 2
 FORMATS = ("csv", "parquet", "mat")
@@ -294,7 +295,7 @@ def simulate_file(source, model, args, started=None):
     for pattern in _unmatched(log, available):
         close = difflib.get_close_matches(pattern, available, n=2)
         hint = f" (did you mean {' or '.join(close)}?)" if close else ""
-        print(f"{source}: warning: log pattern {pattern!r} matches no variable{hint}",
+        print(f"{source}: warning: log pattern {shorten(pattern)} matches no variable{hint}",
               file=sys.stderr)
     plots = list(args.plot or [])
     unknown = [name for name in plots if name not in available]
@@ -453,7 +454,7 @@ def command_check(args):
     compiled = model.compile()
     names = [n for n, _, logged in compiled.observables if logged and not n.startswith("~")]
     for pattern in _unmatched(model.log, names):
-        print(f"{args.model}: warning: log pattern {pattern!r} matches no variable",
+        print(f"{args.model}: warning: log pattern {shorten(pattern)} matches no variable",
               file=sys.stderr)
     return OK
 
