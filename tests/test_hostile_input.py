@@ -48,6 +48,13 @@ simulation: {stop_time: 1, output_interval: 0.01}
 """
 
 
+@pytest.fixture(autouse=True, scope="module")
+def warm(tmp_path_factory):
+    """Imports (YAML, pint, the block library) out of the way of the timings."""
+    dt.load(write(tmp_path_factory.mktemp("warm"), DAMPED))
+    units.to_si("1 kg*m^2", "kg*m^2", "warm")
+
+
 def write(tmp_path, text, name="model.yaml"):
     path = tmp_path / name
     path.write_text(text)
@@ -483,3 +490,26 @@ def test_reading_limits_are_documented():
     for name in [n for n in dir(limits) if n.startswith("MAX_")]:
         assert name in text, f"{name} is not in docs/guide/limits.md"
     assert modelfile.DETAILED_ERRORS_BYTES > 0
+
+
+def test_file_size_limit(tmp_path):
+    path = tmp_path / "huge.yaml"
+    path.write_bytes(b"format_version: 2\n" + b"#" * limits.MAX_FILE_BYTES)
+    message = quick_error(lambda: dt.load(path), limits.LimitError)
+    assert f"{limits.count(limits.MAX_FILE_BYTES)}" in message and "bytes" in message
+
+
+def test_block_and_connection_counts(tmp_path, monkeypatch):
+    monkeypatch.setattr(limits, "MAX_BLOCKS", 2)
+    message = quick_error(lambda: dt.load(write(tmp_path, DAMPED)), limits.LimitError)
+    assert "block 'g'" in message and "more than 2 blocks" in message
+    monkeypatch.setattr(limits, "MAX_BLOCKS", 50_000)
+    monkeypatch.setattr(limits, "MAX_CONNECTIONS", 1)
+    message = quick_error(lambda: dt.load(write(tmp_path, DAMPED)), limits.LimitError)
+    assert "2 connections, more than the limit of 1" in message
+
+
+def test_long_key_is_rejected(tmp_path):
+    text = f"format_version: 2\nblocks:\n  {'J' * 20_000}: {{type: Inertia}}\n"
+    message = quick_error(lambda: dt.load(write(tmp_path, text)), limits.LimitError)
+    assert "line 3" in message and "20 000 characters" in message
