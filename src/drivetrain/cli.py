@@ -10,9 +10,9 @@
     drivetrain --version
 
 Exit status: 0 success, 1 a model or simulation error (one line per problem on stderr, never a
-traceback), 2 a usage error.  Only the standard library is imported at start-up; numpy, casadi,
-pint and yaml are imported inside the commands that need them, so ``drivetrain blocks`` and
-``drivetrain --version`` answer at once.  Set DRIVETRAIN_DEBUG=1 to see the traceback of an
+traceback), 2 a usage error, 130 interrupted (SIGINT), 143 terminated (SIGTERM).  Only the
+standard library is imported at start-up; numpy, casadi, pint and yaml are imported inside the
+commands that need them, so ``drivetrain blocks`` and ``drivetrain --version`` answer at once.  Set DRIVETRAIN_DEBUG=1 to see the traceback of an
 internal error.
 """
 
@@ -76,9 +76,7 @@ def _signals_and_warnings():
         else:
             log.warning("%s: %s (%s, line %s)", category.__name__, message, filename, lineno)
 
-    if os.environ.get("DRIVETRAIN_DEBUG"):
-        logging.basicConfig(level=logging.DEBUG)
-    elif not log.handlers:
+    if not os.environ.get("DRIVETRAIN_DEBUG") and not log.handlers:
         log.addHandler(logging.NullHandler())
         log.propagate = False
     main_thread = threading.current_thread() is threading.main_thread()
