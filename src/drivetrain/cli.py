@@ -12,8 +12,8 @@
 Exit status: 0 success, 1 a model or simulation error (one line per problem on stderr, never a
 traceback), 2 a usage error, 130 interrupted (SIGINT), 143 terminated (SIGTERM).  Only the
 standard library is imported at start-up; numpy, casadi, pint and yaml are imported inside the
-commands that need them, so ``drivetrain blocks`` and ``drivetrain --version`` answer at once.  Set DRIVETRAIN_DEBUG=1 to see the traceback of an
-internal error.
+commands that need them, so ``drivetrain blocks`` and ``drivetrain --version`` answer at once.
+Set DRIVETRAIN_DEBUG=1 to see the traceback of an internal error.
 """
 
 import argparse
