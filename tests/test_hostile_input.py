@@ -214,13 +214,14 @@ def test_nested_lists_get_a_limit_error(tmp_path):
 
 
 def test_subsystem_uses_that_multiply_get_a_limit_error(tmp_path):
-    """Each subsystem uses the one before twice: 2**40 blocks if nothing stopped it."""
+    """Each subsystem uses the one before twice: 2**40 blocks if nothing stopped it.  Reading
+    stops after about 50,000 copies (about 1.5 s on an idle machine)."""
     lines = ["format_version: 2", "subsystems:", "  S0: {blocks: {J: {type: Inertia}}}"]
     lines += [f"  S{k}: {{blocks: {{a: {{type: S{k - 1}}}, b: {{type: S{k - 1}}}}}}}"
               for k in range(1, 40)]
     lines += ["blocks: {top: {type: S39}}"]
     message = quick_error(lambda: dt.load(write(tmp_path, "\n".join(lines) + "\n")),
-                          limits.LimitError, 5)
+                          limits.LimitError, 10)
     assert "50 000 blocks" in message
 
 

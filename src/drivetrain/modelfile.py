@@ -125,9 +125,12 @@ def _check_plain_data(data, source):
 
 def _check_text(text, where):
     if len(text) > limits.MAX_TEXT_LENGTH:
-        raise LimitError(f"{where}: a text of {limits.count(len(text))} characters "
-                         f"({shorten(text, 30)}) is longer than the limit of "
-                         f"{limits.count(limits.MAX_TEXT_LENGTH)}")
+        raise LimitError(f"{where}: {_too_long(text)}")
+
+
+def _too_long(text):
+    return (f"a text of {limits.count(len(text))} characters ({shorten(text, 30)}) is longer "
+            f"than the limit of {limits.count(limits.MAX_TEXT_LENGTH)}")
 
 
 def _parse_json(text, source):
@@ -257,10 +260,7 @@ def _yaml_loader(fast=True):
                 return super().compose_node(parent, index)
             if isinstance(event, yaml.ScalarEvent):
                 if len(event.value) > limits.MAX_TEXT_LENGTH:
-                    raise _BeyondLimit(f"a text of {limits.count(len(event.value))} "
-                                       f"characters is longer than the limit of "
-                                       f"{limits.count(limits.MAX_TEXT_LENGTH)}",
-                                       event.start_mark)
+                    raise _BeyondLimit(_too_long(event.value), event.start_mark)
                 return super().compose_node(parent, index)
             if self.depth >= limits.MAX_NESTING:
                 raise _BeyondLimit(_TOO_DEEP, event.start_mark)
@@ -311,8 +311,8 @@ def _yaml_loader(fast=True):
                                            "or mapping", key_node.start_mark)
                 if key_node.value in seen:
                     raise ConstructorError(
-                        None, None, f"duplicate key {shorten(key_node.value)} (first given on line "
-                        f"{seen[key_node.value]})", key_node.start_mark)
+                        None, None, f"duplicate key {shorten(key_node.value)} (first given on "
+                        f"line {seen[key_node.value]})", key_node.start_mark)
                 seen[key_node.value] = key_node.start_mark.line + 1
             self.flatten_mapping(node)
             mapping = {}
@@ -505,7 +505,8 @@ class _Reader:
                 f"first with 'drivetrain update {self.source} -o NEW.yaml', then load NEW.yaml")
         if isinstance(version, bool) or version != FORMAT_VERSION:
             raise ModelFileError(
-                f"{self.source}: format_version {shorten(version)} is not supported; this drivetrain "
+                f"{self.source}: format_version {shorten(version)} is not supported; this "
+                "drivetrain "
                 f"reads format_version {FORMAT_VERSION} (and 1 through 'drivetrain update')")
 
     # -- subsystems --
@@ -524,7 +525,8 @@ class _Reader:
                           "starting with a digit", where)
                 continue
             if name in known:
-                self.fail(f"{shorten(name)} is also a library block type; give the subsystem another "
+                self.fail(f"{shorten(name)} is also a library block type; give the subsystem "
+                          "another "
                           "name", where)
                 continue
             self.definitions[name] = body
@@ -555,7 +557,8 @@ class _Reader:
             else:
                 for key in body:
                     if key not in SUBSYSTEM_KEYS:
-                        self.fail(f"unknown key {shorten(key)}{_close(key, SUBSYSTEM_KEYS)}; valid: "
+                        self.fail(f"unknown key {shorten(key)}{_close(key, SUBSYSTEM_KEYS)}; "
+                                  "valid: "
                                   f"{', '.join(SUBSYSTEM_KEYS)}", where)
                 network = Network(name)
                 if "blocks" not in body:
@@ -592,7 +595,8 @@ class _Reader:
         for port, inner in data.items():
             here = f"subsystem {shorten(subsystem)}, port {shorten(port)}"
             if not PORT_NAME.fullmatch(port):
-                self.fail(f"{shorten(port)} is not a valid port name; use letters, digits, _, + and -",
+                self.fail(f"{shorten(port)} is not a valid port name; use letters, digits, _, "
+                          "+ and -",
                           here)
                 continue
             targets = [inner] if isinstance(inner, str) else inner
@@ -663,7 +667,8 @@ class _Reader:
             if definition is None:
                 return False  # its own problems are reported already
             if values:
-                self.fail(f"is a use of subsystem {shorten(type_name)}, which takes no parameters; got "
+                self.fail(f"is a use of subsystem {shorten(type_name)}, which takes no "
+                          "parameters; got "
                           f"{', '.join(map(repr, values))}", where, cls=ParameterError)
                 return False
             self.count_blocks(self.sizes[type_name], where)
@@ -721,7 +726,8 @@ class _Reader:
         except ModelError as error:
             self.problem(error)
         except Exception as problem:  # a block module that does not import
-            self.fail(f"block type {shorten(type_name)} cannot be loaded ({type(problem).__name__}: "
+            self.fail(f"block type {shorten(type_name)} cannot be loaded "
+                      f"({type(problem).__name__}: "
                       f"{problem})", where)
         return None
 
@@ -763,7 +769,8 @@ class _Reader:
         for key, value in data.items():
             where = f"simulation, {key}" if isinstance(key, str) else "simulation"
             if key not in SIMULATION_DEFAULTS:
-                self.fail(f"unknown setting {shorten(key)}{_close(key, SIMULATION_DEFAULTS)}; valid: "
+                self.fail(f"unknown setting {shorten(key)}{_close(key, SIMULATION_DEFAULTS)}; "
+                          "valid: "
                           f"{', '.join(SIMULATION_DEFAULTS)}", "simulation")
                 continue
             if key in CHOICE_SETTINGS:

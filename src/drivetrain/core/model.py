@@ -165,7 +165,8 @@ def _positive(settings, key, allow_none=False):
         return
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not _finite(value) \
             or value <= 0:
-        raise ModelError(f"simulation: {key} must be a number greater than zero, got {shorten(value)}")
+        raise ModelError(f"simulation: {key} must be a number greater than zero, got "
+                         f"{shorten(value)}")
     settings[key] = float(value)
 
 
@@ -193,7 +194,8 @@ def validate_settings(settings):
         raise ModelError(f"simulation: solver {shorten(settings['solver'])} is not valid; "
                          f"valid: {', '.join(SOLVERS)}")
     if settings["local_solver"] not in LOCAL_SOLVERS:
-        raise ModelError(f"simulation: local_solver {shorten(settings['local_solver'])} is not valid; "
+        raise ModelError(f"simulation: local_solver {shorten(settings['local_solver'])} is not "
+                         "valid; "
                          f"valid: {', '.join(LOCAL_SOLVERS)}")
     for key in ("stop_time", "relative_tolerance", "absolute_tolerance", "fixed_step"):
         _positive(settings, key)

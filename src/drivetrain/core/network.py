@@ -44,7 +44,8 @@ class Network:
         if len(ports) == 1 and isinstance(ports[0], (list, tuple)):
             ports = tuple(ports[0])
         if len(ports) < 2:
-            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got {shorten(ports)}")
+            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got "
+                                  f"{shorten(ports)}")
         for port in ports:
             self._check_port(port)
         self.connections.append(tuple(ports))
@@ -57,7 +58,8 @@ class Network:
 
     def _check_port(self, text, what="connection"):
         if not isinstance(text, str) or "." not in text:
-            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got {shorten(text)}")
+            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got "
+                                  f"{shorten(text)}")
         block_name, port = text.split(".", 1)
         if block_name not in self.blocks:
             close = difflib.get_close_matches(block_name, list(self.blocks), n=1)
@@ -70,7 +72,8 @@ class Network:
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             block = self.blocks[block_name]
             raise ConnectionError(
-                f"{block_label(block)}: no port {shorten(port)}{hint}; ports: {', '.join(names) or 'none'}")
+                f"{block_label(block)}: no port {shorten(port)}{hint}; ports: "
+                f"{', '.join(names) or 'none'}")
 
     # ---- parameters ----------------------------------------------------------------------
     def block_at(self, path):
@@ -91,7 +94,8 @@ class Network:
     def set(self, path, value):
         """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files)."""
         if not isinstance(path, str) or "." not in path:
-            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {shorten(path)}")
+            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got "
+                                 f"{shorten(path)}")
         block_path, parameter = path.rsplit(".", 1)
         block = self.block_at(block_path)
         if isinstance(block, SubsystemInstance):

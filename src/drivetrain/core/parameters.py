@@ -170,7 +170,8 @@ class Choice:
                 close = difflib.get_close_matches(value, self.options, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ParameterError(
-                f"{where}: {shorten(value)} is not an option{hint}; valid: {', '.join(self.options)}")
+                f"{where}: {shorten(value)} is not an option{hint}; valid: "
+                f"{', '.join(self.options)}")
         return value
 
     def describe(self):
