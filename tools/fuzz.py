@@ -276,9 +276,13 @@ class Worker:
     """A worker process; ``send`` a case, then ``receive`` its answer."""
 
     def __init__(self):
+        # one BLAS thread per worker: several workers with a thread per core each thrash, and
+        # a dense solve then takes a hundred times longer (a model's run beyond the watchdog)
+        env = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+               **os.environ}
         self.process = subprocess.Popen(
             [sys.executable, __file__, "--worker"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL, text=True, env=dict(os.environ))
+            stderr=subprocess.DEVNULL, text=True, env=env)
 
     def send(self, args):
         self.process.stdin.write(json.dumps(args) + "\n")
