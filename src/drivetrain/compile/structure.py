@@ -121,8 +121,23 @@ def substitute_everywhere(system, old, new):
 
 
 # ---- incidence and matching ---------------------------------------------------------------
-def incidence(expr, index):
-    return sorted({index[s.name()] for s in ca.symvar(expr) if s.name() in index})
+def incidence(expr, index, system=None):
+    """The sorted indices (in ``index``, by symbol name) of the symbols ``expr`` holds."""
+    names = symbol_names(expr, system)
+    return sorted({index[name] for name in names if name in index})
+
+
+def symbol_names(expr, system=None):
+    """The names of the symbols in ``expr``.  With ``system`` they are remembered there for
+    each expression object, since the structure check and the index reduction both read the
+    same equations (``ca.symvar`` is the larger part of their cost on big models)."""
+    if system is None:
+        return [s.name() for s in ca.symvar(expr)]
+    known = vars(system).setdefault("_symbol_names", {})
+    entry = known.get(id(expr))
+    if entry is None or entry[0] is not expr:  # the expression is kept, so its id stays its own
+        entry = known[id(expr)] = (expr, [s.name() for s in ca.symvar(expr)])
+    return entry[1]
 
 
 def _match(n_rows, rows_cols, n_cols):
@@ -161,7 +176,7 @@ def check_structure(system):
     base_index = {v.name: i for i, v in enumerate(bases)}
     by_symbol = {v.name: base_index[v.base] for v in system.variables if v.base in base_index}
     equations = [item for item in system.equations if item[1] != "energy"]
-    rows = [incidence(e, by_symbol) for e, _, _ in equations]
+    rows = [incidence(e, by_symbol, system) for e, _, _ in equations]
     row_to_col, col_to_row = _match(len(rows), rows, len(bases))
     unmatched_rows = [r for r, c in enumerate(row_to_col) if c < 0]
     unmatched_cols = [c for c in range(len(bases)) if col_to_row[c] < 0]
@@ -230,7 +245,7 @@ def pantelides(system, max_rounds=20):
         return variables[j].name not in system.derivative_of
 
     sync()
-    rows = [set(incidence(e, index)) for e, _, _ in system.equations]
+    rows = [set(incidence(e, index, system)) for e, _, _ in system.equations]
     result = IndexReduction()
     assign = {}  # variable index -> equation index
 
