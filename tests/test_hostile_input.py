@@ -514,3 +514,30 @@ def test_long_key_is_rejected(tmp_path):
     text = f"format_version: 2\nblocks:\n  {'J' * 20_000}: {{type: Inertia}}\n"
     message = quick_error(lambda: dt.load(write(tmp_path, text)), limits.LimitError)
     assert "line 3" in message and "20 000 characters" in message
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_long_alias_chains_are_solved_in_linear_time(seed):
+    """20,000 variables tied by a = b and a = -b equations, given in the worst order for a
+    union-find without path compression (each new equation making the chain one longer)."""
+    from drivetrain.compile.structure import eliminate_aliases
+    from drivetrain.compile.symbolic import SymbolicSystem
+
+    rng = np.random.default_rng(seed)
+    system = SymbolicSystem()
+    count = 20_000
+    symbols = [system.new_variable(f"b{k}.x", "1", log=False) for k in range(count)]
+    signs = rng.choice([1.0, -1.0], size=count - 1)
+    for k in range(count - 1):  # x[k+1] = sign * x[k]
+        later, earlier = symbols[k + 1], symbols[k]
+        system.add_equation(later - earlier if signs[k] > 0 else later + earlier, "b", "alias")
+    started = time.perf_counter()
+    mapping = eliminate_aliases(system)
+    assert time.perf_counter() - started < 10.0
+    assert len(mapping) == count - 1 and system.equations == []
+    # one variable is kept, the last; x[k] = (the product of the signs from k on) * x[last]
+    last = f"b{count - 1}.x"
+    assert {root for _, root in mapping.values()} == {last}
+    expected = np.cumprod(signs[::-1])[::-1]
+    found = np.array([mapping[f"b{k}.x"][0] for k in range(count - 1)])
+    assert np.array_equal(found, expected)

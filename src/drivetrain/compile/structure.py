@@ -45,11 +45,17 @@ def eliminate_aliases(system, protected=()):
     parent = {}
 
     def find(name):
-        sign = 1.0
+        """(sign, root) with name = sign * root; the names passed point at the root after."""
+        path, sign = [], 1.0
         while name in parent:
-            s, name = parent[name]
-            sign *= s
-        return sign, name
+            path.append(name)
+            step, name = parent[name]
+            sign *= step
+        for item in path:  # path compression: a long chain of aliases is walked once
+            step = parent[item][0]
+            parent[item] = (sign, name)
+            sign *= step  # the sign from the next name on the path to the root (step = +-1)
+        return (parent[path[0]][0] if path else 1.0), name
 
     kept_equations = []
     for expr, path, label in system.equations:
