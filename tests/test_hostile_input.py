@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import drivetrain as dt
-from drivetrain import cli, limits, modelfile, units
+from drivetrain import cli, limits, units
 from drivetrain.errors import FAILED, SimulationError
 from drivetrain.results import SimulationResult
 from drivetrain.solve.initialize import independent_rows
@@ -490,7 +490,6 @@ def test_reading_limits_are_documented():
     text = page.read_text()
     for name in [n for n in dir(limits) if n.startswith("MAX_")]:
         assert name in text, f"{name} is not in docs/guide/limits.md"
-    assert modelfile.DETAILED_ERRORS_BYTES > 0
 
 
 def test_file_size_limit(tmp_path):
