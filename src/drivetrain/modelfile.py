@@ -18,6 +18,11 @@ from a numeric model file: ``1e6`` and ``1e-3`` are numbers (YAML 1.1 would read
 ``on``/``off``/``yes``/``no`` stay text, ``010`` is ten and ``1:30`` is text.  Mapping keys are
 always read as text, duplicate keys are errors, and anchors, aliases and merge keys (``<<:``)
 work as usual, so one block's parameters can be reused by another.
+
+Reading is bounded (see ``limits``): the file size, the length of every text, the nesting
+depth, the values YAML aliases repeat, the blocks (with subsystems expanded) and the
+connections are capped, and an alias may not stand for a list or mapping that itself holds
+aliases (the way a few lines of YAML would otherwise expand to billions of values).
 """
 
 from __future__ import annotations
@@ -29,7 +34,9 @@ import pathlib
 import re
 from typing import TYPE_CHECKING
 
+from . import limits
 from .errors import ModelError, ParameterError, StructureError
+from .limits import LimitError, shorten
 
 if TYPE_CHECKING:
     from .core.model import Model
@@ -83,6 +90,7 @@ def read_document(path):
     except OSError as problem:
         raise ModelFileError(f"{source}: cannot read the file ({problem.strerror or problem})") \
             from None
+    limits.check_count("bytes", len(raw), limits.MAX_FILE_BYTES, f"{source}: the file holds")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as problem:
@@ -93,8 +101,43 @@ def read_document(path):
         raise ModelFileError(f"{source}: the file is empty; a model file needs at least "
                              "format_version and blocks")
     if file.suffix.lower() == ".json":
-        return _parse_json(text, source)
+        data = _parse_json(text, source)
+        _check_plain_data(data, source)
+        return data
     return _parse_yaml(text, source)
+
+
+_TOO_DEEP = (f"the file nests too deeply to be a model file (lists and mappings more than "
+             f"{limits.MAX_NESTING} levels deep, the limit)")
+
+
+def _check_plain_data(data, source):
+    """The nesting and text limits on parsed JSON (YAML is checked while it is composed)."""
+    pending = [(data, 1)]
+    while pending:
+        value, depth = pending.pop()
+        if isinstance(value, str):
+            _check_text(value, source)
+            continue
+        if not isinstance(value, (list, dict)):
+            continue
+        if depth > limits.MAX_NESTING:
+            raise LimitError(f"{source}: {_TOO_DEEP}")
+        items = value.items() if isinstance(value, dict) else ((None, v) for v in value)
+        for key, item in items:
+            if key is not None:
+                _check_text(key, source)
+            pending.append((item, depth + 1))
+
+
+def _check_text(text, where):
+    if len(text) > limits.MAX_TEXT_LENGTH:
+        raise LimitError(f"{where}: {_too_long(text)}")
+
+
+def _too_long(text):
+    return (f"a text of {limits.count(len(text))} characters ({shorten(text, 30)}) is longer "
+            f"than the limit of {limits.count(limits.MAX_TEXT_LENGTH)}")
 
 
 def _parse_json(text, source):
@@ -104,7 +147,7 @@ def _parse_json(text, source):
         mapping = {}
         for key, value in items:
             if key in mapping:
-                raise ModelFileError(f"{source}: duplicate key {key!r} in one JSON object")
+                raise ModelFileError(f"{source}: duplicate key {shorten(key)} in one JSON object")
             mapping[key] = value
         return mapping
 
@@ -130,7 +173,11 @@ def _parse_yaml(text, source):
     import yaml
 
     try:
-        return yaml.load(text, Loader=_yaml_loader())  # noqa: S506 - a SafeLoader subclass
+        return _load_yaml(text)
+    except _BeyondLimit as problem:
+        mark = problem.mark
+        raise LimitError(f"{source}, line {mark.line + 1}, column {mark.column + 1}: "
+                         f"{problem.message}") from None
     except yaml.MarkedYAMLError as problem:
         mark = problem.problem_mark or problem.context_mark
         what = problem.problem or problem.context or "invalid YAML"
@@ -151,25 +198,113 @@ def _parse_yaml(text, source):
         raise ModelFileError(f"{source}: the YAML nests too deeply to be a model file") from None
 
 
+def _load_yaml(text):
+    """The data of a YAML text, parsed by libyaml where available.  A syntax error is worded
+    by the pure-Python parser, whose messages quote the offending character, when the text is
+    small enough to be read a second time."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_yaml_loader(fast=True))  # noqa: S506 - safe, see below
+    except (yaml.scanner.ScannerError, yaml.parser.ParserError, yaml.reader.ReaderError):
+        if len(text) > DETAILED_ERRORS_BYTES:
+            raise
+        yaml.load(text, Loader=_yaml_loader(fast=False))  # noqa: S506 - raises its own words
+        raise
+
+
 def _one_line(text):
     return " ".join(str(text).split())
 
 
-_LOADER = None
+DETAILED_ERRORS_BYTES = 256 * 1024
+_LOADERS = {}
 
 
-def _yaml_loader():
-    """A SafeLoader with YAML 1.2 core scalars, text keys and duplicate-key errors (built once)."""
-    global _LOADER
-    if _LOADER is not None:
-        return _LOADER
+class _BeyondLimit(Exception):
+    """A YAML file beyond one of the reading limits: ``message`` and ``mark`` (where)."""
+
+    def __init__(self, message, mark):
+        super().__init__(message)
+        self.message, self.mark = message, mark
+
+
+def _yaml_loader(fast=True):
+    """A safe YAML loader (PyYAML's safe constructor: no Python objects) with YAML 1.2 core
+    scalars, text keys, duplicate-key errors and the reading limits (built once).  ``fast``:
+    libyaml's event parser where PyYAML has it, else the pure-Python one."""
+    if fast in _LOADERS:
+        return _LOADERS[fast]
     import yaml
     from yaml.constructor import ConstructorError
+
+    parser = _event_parser(fast)
 
     bool_tag, int_tag = "tag:yaml.org,2002:bool", "tag:yaml.org,2002:int"
     float_tag, merge_tag = "tag:yaml.org,2002:float", "tag:yaml.org,2002:merge"
 
-    class Loader(yaml.SafeLoader):
+    class Loader(yaml.composer.Composer, parser, yaml.constructor.SafeConstructor,
+                 yaml.resolver.Resolver):
+        def __init__(self, stream):
+            parser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            self.depth = 0             # lists and mappings open around the node composed now
+            self.aliases = 0           # aliases composed so far
+            self.repeated = 0          # values the aliases stand for, in total
+            self.holding_aliases = set()   # ids of the collections that contain an alias
+            self.sizes = {}            # id of an aliased collection -> values it holds
+
+        def compose_node(self, parent, index):
+            """PyYAML's composition, with the limits checked as each node arrives."""
+            event = self.peek_event()
+            if isinstance(event, yaml.AliasEvent):
+                node = self.anchors.get(event.anchor)
+                if node is not None:
+                    self.check_alias(node, event)
+                    self.aliases += 1
+                return super().compose_node(parent, index)
+            if isinstance(event, yaml.ScalarEvent):
+                if len(event.value) > limits.MAX_TEXT_LENGTH:
+                    raise _BeyondLimit(_too_long(event.value), event.start_mark)
+                return super().compose_node(parent, index)
+            if self.depth >= limits.MAX_NESTING:
+                raise _BeyondLimit(_TOO_DEEP, event.start_mark)
+            self.depth += 1
+            before = self.aliases
+            try:
+                node = super().compose_node(parent, index)
+            finally:
+                self.depth -= 1
+            if self.aliases > before:
+                self.holding_aliases.add(id(node))
+            return node
+
+        def check_alias(self, node, event):
+            """An alias may repeat a value or an alias-free list or mapping, within a budget."""
+            name = event.anchor
+            if isinstance(node, yaml.ScalarNode):
+                size = 1
+            elif node.end_mark is None:
+                raise _BeyondLimit(f"alias *{name} stands for the list or mapping "
+                                   "it is part of", event.start_mark)
+            elif id(node) in self.holding_aliases:
+                raise _BeyondLimit(f"alias *{name} stands for a list or mapping "
+                                   "that itself contains aliases; aliases of such values are "
+                                   "not allowed (they can expand beyond any memory)",
+                                   event.start_mark)
+            else:
+                size = self.sizes.get(id(node))
+                if size is None:
+                    size = self.sizes[id(node)] = _node_count(node)
+            self.repeated += size
+            if self.repeated > limits.MAX_ALIAS_EXPANSION:
+                raise _BeyondLimit(f"the aliases up to *{name} repeat "
+                                   f"{limits.count(self.repeated)} values, more than the limit "
+                                   f"of {limits.count(limits.MAX_ALIAS_EXPANSION)}",
+                                   event.start_mark)
+
         def construct_mapping(self, node, deep=False):
             if not isinstance(node, yaml.MappingNode):
                 raise ConstructorError(None, None, f"expected a mapping, found {node.id}",
@@ -183,8 +318,8 @@ def _yaml_loader():
                                            "or mapping", key_node.start_mark)
                 if key_node.value in seen:
                     raise ConstructorError(
-                        None, None, f"duplicate key {key_node.value!r} (first given on line "
-                        f"{seen[key_node.value]})", key_node.start_mark)
+                        None, None, f"duplicate key {shorten(key_node.value)} (first given on "
+                        f"line {seen[key_node.value]})", key_node.start_mark)
                 seen[key_node.value] = key_node.start_mark.line + 1
             self.flatten_mapping(node)
             mapping = {}
@@ -229,8 +364,41 @@ def _yaml_loader():
         list("-+0123456789."))
     Loader.add_constructor(int_tag, Loader.construct_yaml_int)
     Loader.add_constructor(float_tag, Loader.construct_yaml_float)
-    _LOADER = Loader
+    _LOADERS[fast] = Loader
     return Loader
+
+
+def _event_parser(fast):
+    """The YAML event parser: libyaml's (CParser) when ``fast`` and PyYAML was built with it,
+    several times faster than the pure-Python one; the nodes are composed in Python either
+    way, so that the limits are checked as they arrive."""
+    import yaml
+
+    try:
+        if not fast:
+            raise ImportError("the pure-Python parser is asked for")
+        from yaml._yaml import CParser
+    except ImportError:
+        class PythonParser(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser):
+            def __init__(self, stream):
+                yaml.reader.Reader.__init__(self, stream)
+                yaml.scanner.Scanner.__init__(self)
+                yaml.parser.Parser.__init__(self)
+
+        return PythonParser
+    return CParser
+
+
+def _node_count(node):
+    """The number of nodes in an alias-free YAML node tree (counted without recursion)."""
+    total, pending = 0, [node]
+    while pending:
+        current = pending.pop()
+        total += 1
+        if isinstance(current.value, list):
+            for item in current.value:
+                pending.extend(item if isinstance(item, tuple) else (item,))
+    return total
 
 
 # ---- plain data -> Model --------------------------------------------------------------------
@@ -249,10 +417,10 @@ def _kind(value):
     if isinstance(value, list):
         return "a list"
     if isinstance(value, str):
-        return f"the text {value!r}"
+        return f"the text {shorten(value)}"
     if value is None:
         return "nothing"
-    return f"{value!r}"
+    return shorten(value)
 
 
 class _Reader:
@@ -264,6 +432,10 @@ class _Reader:
         self.definitions = {}       # subsystem name -> raw mapping
         self.built = {}             # subsystem name -> Network, or None when it has problems
         self.building = []          # subsystem names being built (to find cycles)
+        self.sizes = {}             # subsystem name -> blocks and subsystem uses in one use of it
+        self.depths = {}            # subsystem name -> how deep subsystems nest in it
+        self.blocks_made = 0        # blocks created so far, each subsystem use by its size
+        self.connection_count = 0
         self._types = None
 
     # -- problems --
@@ -311,7 +483,7 @@ class _Reader:
         self.version(data)
         for key in data:
             if key not in TOP_LEVEL_KEYS:
-                self.fail(f"unknown key {key!r}{_close(key, TOP_LEVEL_KEYS)}; valid: "
+                self.fail(f"unknown key {shorten(key)}{_close(key, TOP_LEVEL_KEYS)}; valid: "
                           f"{', '.join(TOP_LEVEL_KEYS)}")
         name = data.get("name", pathlib.Path(self.source).stem)
         if not isinstance(name, str) or not name.strip():
@@ -340,7 +512,8 @@ class _Reader:
                 f"first with 'drivetrain update {self.source} -o NEW.yaml', then load NEW.yaml")
         if isinstance(version, bool) or version != FORMAT_VERSION:
             raise ModelFileError(
-                f"{self.source}: format_version {version!r} is not supported; this drivetrain "
+                f"{self.source}: format_version {shorten(version)} is not supported; this "
+                "drivetrain "
                 f"reads format_version {FORMAT_VERSION} (and 1 through 'drivetrain update')")
 
     # -- subsystems --
@@ -353,13 +526,14 @@ class _Reader:
             return
         known = self.library_types()
         for name, body in data.items():
-            where = f"subsystem {name!r}"
+            where = f"subsystem {shorten(name)}"
             if not NAME.fullmatch(name):
-                self.fail(f"{name!r} is not a valid name; use letters, digits and _, not "
+                self.fail(f"{shorten(name)} is not a valid name; use letters, digits and _, not "
                           "starting with a digit", where)
                 continue
             if name in known:
-                self.fail(f"{name!r} is also a library block type; give the subsystem another "
+                self.fail(f"{shorten(name)} is also a library block type; give the subsystem "
+                          "another "
                           "name", where)
                 continue
             self.definitions[name] = body
@@ -368,17 +542,19 @@ class _Reader:
 
     def subsystem(self, name):
         """The Network of subsystem ``name`` (built once), or None when it has problems."""
-        from .core.network import Network
+        from .core.network import Network, SubsystemInstance
 
         if name in self.built:
             return self.built[name]
         if name in self.building:
             cycle = " -> ".join(self.building[self.building.index(name):] + [name])
             raise StructureError(f"subsystem cycle {cycle}: a subsystem cannot contain itself")
-        where = f"subsystem {name!r}"
+        where = f"subsystem {shorten(name)}"
+        self.check_depth(len(self.building) + 1, where)
         body = self.definitions[name]
         before = len(self.errors)
         failed = set()
+        network = None
         self.building.append(name)
         try:
             if not isinstance(body, dict):
@@ -388,7 +564,8 @@ class _Reader:
             else:
                 for key in body:
                     if key not in SUBSYSTEM_KEYS:
-                        self.fail(f"unknown key {key!r}{_close(key, SUBSYSTEM_KEYS)}; valid: "
+                        self.fail(f"unknown key {shorten(key)}{_close(key, SUBSYSTEM_KEYS)}; "
+                                  "valid: "
                                   f"{', '.join(SUBSYSTEM_KEYS)}", where)
                 network = Network(name)
                 if "blocks" not in body:
@@ -399,12 +576,23 @@ class _Reader:
                     self.ports(network, body.get("ports"), name, failed)
         finally:
             self.building.pop()
+        if network is not None:
+            inner = [block.type_name() for block in network.blocks.values()
+                     if isinstance(block, SubsystemInstance)]
+            self.sizes[name] = len(network.blocks) + sum(self.sizes[n] for n in inner)
+            self.depths[name] = 1 + max((self.depths[n] for n in inner), default=0)
+            self.check_depth(self.depths[name], where)
         broken = len(self.errors) > before or failed
         self.built[name] = None if broken else network
         return self.built[name]
 
+    def check_depth(self, depth, where):
+        if depth > limits.MAX_SUBSYSTEM_DEPTH:
+            raise LimitError(f"{self.source}: {where}: subsystems nest more than "
+                             f"{limits.MAX_SUBSYSTEM_DEPTH} deep, the limit")
+
     def ports(self, network, data, subsystem, failed):
-        where = f"subsystem {subsystem!r}, ports"
+        where = f"subsystem {shorten(subsystem)}, ports"
         if data is None:
             return
         if not isinstance(data, dict):
@@ -412,9 +600,10 @@ class _Reader:
                       f"list of them), got {_kind(data)}", where)
             return
         for port, inner in data.items():
-            here = f"subsystem {subsystem!r}, port {port!r}"
+            here = f"subsystem {shorten(subsystem)}, port {shorten(port)}"
             if not PORT_NAME.fullmatch(port):
-                self.fail(f"{port!r} is not a valid port name; use letters, digits, _, + and -",
+                self.fail(f"{shorten(port)} is not a valid port name; use letters, digits, _, "
+                          "+ and -",
                           here)
                 continue
             targets = [inner] if isinstance(inner, str) else inner
@@ -441,7 +630,7 @@ class _Reader:
     def network(self, network, blocks, connections, subsystem):
         """Add ``blocks`` and ``connections`` to ``network`` (the model or a subsystem); returns
         the names of the blocks that could not be added."""
-        inside = f"subsystem {subsystem!r}" if subsystem else None
+        inside = f"subsystem {shorten(subsystem)}" if subsystem else None
         failed = set()
         if not isinstance(blocks, dict) or not blocks:
             got = "an empty mapping" if blocks == {} else _kind(blocks)
@@ -456,9 +645,9 @@ class _Reader:
 
     def block(self, network, name, body, inside):
         """Add one block; False when it has a problem (already recorded)."""
-        where = ", ".join(([inside] if inside else []) + [f"block {name!r}"])
+        where = ", ".join(([inside] if inside else []) + [f"block {shorten(name)}"])
         if not NAME.fullmatch(name):
-            self.fail(f"{name!r} is not a valid block name; use letters, digits and _, not "
+            self.fail(f"{shorten(name)} is not a valid block name; use letters, digits and _, not "
                       "starting with a digit", where)
             return False
         if not isinstance(body, dict):
@@ -485,9 +674,11 @@ class _Reader:
             if definition is None:
                 return False  # its own problems are reported already
             if values:
-                self.fail(f"is a use of subsystem {type_name!r}, which takes no parameters; got "
+                self.fail(f"is a use of subsystem {shorten(type_name)}, which takes no "
+                          "parameters; got "
                           f"{', '.join(map(repr, values))}", where, cls=ParameterError)
                 return False
+            self.count_blocks(self.sizes[type_name], where)
             try:
                 network.add(name, definition)
             except ModelError as error:
@@ -497,6 +688,7 @@ class _Reader:
         cls = self.block_class(type_name, where)
         if cls is None:
             return False
+        self.count_blocks(1, where)
         try:
             block = network.add(name, cls)
         except ModelError as error:
@@ -528,6 +720,14 @@ class _Reader:
             return os.path.join(os.path.dirname(self.source), value)
         return value
 
+    def count_blocks(self, number, where):
+        """Count ``number`` more blocks; beyond the limit reading stops at once."""
+        self.blocks_made += number
+        if self.blocks_made > limits.MAX_BLOCKS:
+            raise LimitError(f"{self.source}: {where}: the file makes more than "
+                             f"{limits.count(limits.MAX_BLOCKS)} blocks (each use of a "
+                             "subsystem counts its blocks), the limit")
+
     def block_class(self, type_name, where):
         known = self.library_types()
         if type_name not in known:
@@ -535,7 +735,7 @@ class _Reader:
             close = difflib.get_close_matches(type_name, candidates, n=3)
             hint = (f"; did you mean {', '.join(close)}?" if close
                     else "; 'drivetrain blocks' lists the block types")
-            self.fail(f"unknown block type {type_name!r}{hint}", where)
+            self.fail(f"unknown block type {shorten(type_name)}{hint}", where)
             return None
         from .library import catalog
 
@@ -544,7 +744,8 @@ class _Reader:
         except ModelError as error:
             self.problem(error)
         except Exception as problem:  # a block module that does not import
-            self.fail(f"block type {type_name!r} cannot be loaded ({type(problem).__name__}: "
+            self.fail(f"block type {shorten(type_name)} cannot be loaded "
+                      f"({type(problem).__name__}: "
                       f"{problem})", where)
         return None
 
@@ -556,6 +757,9 @@ class _Reader:
             self.fail(f"expected a list of connections (each a list of 'block.PORT'), got "
                       f"{_kind(data)}", where)
             return
+        self.connection_count += len(data)
+        limits.check_count("connections", self.connection_count, limits.MAX_CONNECTIONS,
+                           f"{self.source}: {where}: the file holds")
         for number, line in enumerate(data, start=1):
             here = f"{where}, entry {number}"
             if not isinstance(line, list) or not all(isinstance(p, str) for p in line):
@@ -583,7 +787,8 @@ class _Reader:
         for key, value in data.items():
             where = f"simulation, {key}" if isinstance(key, str) else "simulation"
             if key not in SIMULATION_DEFAULTS:
-                self.fail(f"unknown setting {key!r}{_close(key, SIMULATION_DEFAULTS)}; valid: "
+                self.fail(f"unknown setting {shorten(key)}{_close(key, SIMULATION_DEFAULTS)}; "
+                          "valid: "
                           f"{', '.join(SIMULATION_DEFAULTS)}", "simulation")
                 continue
             if key in CHOICE_SETTINGS:

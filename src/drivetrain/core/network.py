@@ -7,7 +7,9 @@ a network into leaf components with dotted paths, conserving nodes and signal ne
 
 import difflib
 
+from .. import limits
 from ..errors import ConnectionError, ModelError, ParameterError, StructureError
+from ..limits import shorten
 from .component import NAME_PATTERN, Component, Composite
 
 
@@ -43,7 +45,8 @@ class Network:
         if len(ports) == 1 and isinstance(ports[0], (list, tuple)):
             ports = tuple(ports[0])
         if len(ports) < 2:
-            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got {ports!r}")
+            raise ConnectionError(f"{self.name}: a connection joins two or more ports, got "
+                                  f"{shorten(ports)}")
         for port in ports:
             self._check_port(port)
         self.connections.append(tuple(ports))
@@ -56,20 +59,22 @@ class Network:
 
     def _check_port(self, text, what="connection"):
         if not isinstance(text, str) or "." not in text:
-            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got {text!r}")
+            raise ConnectionError(f"{self.name}: a port is written 'block.PORT', got "
+                                  f"{shorten(text)}")
         block_name, port = text.split(".", 1)
         if block_name not in self.blocks:
             close = difflib.get_close_matches(block_name, list(self.blocks), n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConnectionError(f"{self.name}: {what} {text!r} names unknown block "
-                                  f"{block_name!r}{hint}")
+            raise ConnectionError(f"{self.name}: {what} {shorten(text)} names unknown "
+                                  f"block {shorten(block_name)}{hint}")
         names = port_names(self.blocks[block_name])
         if port not in names:
             close = difflib.get_close_matches(port, names, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             block = self.blocks[block_name]
             raise ConnectionError(
-                f"{block_label(block)}: no port {port!r}{hint}; ports: {', '.join(names) or 'none'}")
+                f"{block_label(block)}: no port {shorten(port)}{hint}; ports: "
+                f"{', '.join(names) or 'none'}")
 
     # ---- parameters ----------------------------------------------------------------------
     def block_at(self, path):
@@ -82,7 +87,7 @@ class Network:
                 close = difflib.get_close_matches(part, list(blocks), n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 where = ".".join(parts[:depth]) or self.name
-                raise ParameterError(f"{where}: no block {part!r}{hint}")
+                raise ParameterError(f"{where}: no block {shorten(part)}{hint}")
             block = blocks[part]
             network = block.definition if isinstance(block, SubsystemInstance) else None
         return block
@@ -91,7 +96,8 @@ class Network:
         """Set a parameter: ``set("J1.inertia", 2.0)`` (values as in model files); ``None``
         unsets it (the default again, as if never set)."""
         if not isinstance(path, str) or "." not in path:
-            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got {path!r}")
+            raise ParameterError(f"{self.name}: a parameter path is '<block>.<parameter>', got "
+                                 f"{shorten(path)}")
         block_path, parameter = path.rsplit(".", 1)
         block = self.block_at(block_path)
         if isinstance(block, SubsystemInstance):
@@ -116,9 +122,30 @@ class SubsystemInstance:
 
 
 def copy_network(network):
-    import copy
+    """A copy of ``network`` whose blocks can be changed without changing the original.
 
-    return copy.deepcopy(network)
+    Made level by level with a list of networks still to copy (not by ``copy.deepcopy``, whose
+    recursion depth grows with the nesting of subsystems, and which is slow); every block and
+    subsystem use is copied with dicts, lists and sets of its own (its parameter values,
+    connections, ...), whose contents (numbers, tuples, texts) are never changed in place."""
+    top = _copy_object(network)
+    pending = [top]
+    while pending:
+        target = pending.pop()
+        target.blocks = {name: _copy_object(block) for name, block in target.blocks.items()}
+        for block in target.blocks.values():
+            if isinstance(block, SubsystemInstance):
+                block.definition = _copy_object(block.definition)
+                pending.append(block.definition)
+    return top
+
+
+def _copy_object(thing):
+    """A copy of ``thing`` with a copy of each dict, list and set it holds (one level deep)."""
+    clone = object.__new__(type(thing))
+    clone.__dict__.update({key: value.copy() if isinstance(value, (dict, list, set)) else value
+                           for key, value in vars(thing).items()})
+    return clone
 
 
 def block_label(block):
@@ -137,7 +164,7 @@ def resolve_type(block_type, where):
     if isinstance(block_type, type) and issubclass(block_type, Component):
         return block_type
     if not isinstance(block_type, str):
-        raise ModelError(f"{where}: a block type is a type name, got {block_type!r}")
+        raise ModelError(f"{where}: a block type is a type name, got {shorten(block_type)}")
     return catalog.load(block_type, where)
 
 
@@ -211,6 +238,9 @@ def _endpoints(network, prefix, text):
 
 
 def _collect(network, prefix, flat, groups, ancestry):
+    if len(ancestry) > limits.MAX_SUBSYSTEM_DEPTH + 1:  # the model, then each subsystem
+        raise limits.LimitError(f"{prefix.rstrip('.')[:80]}...: subsystems nest more than "
+                                f"{limits.MAX_SUBSYSTEM_DEPTH} deep")
     for name, block in network.blocks.items():
         path = prefix + name
         if isinstance(block, SubsystemInstance):
