@@ -3,7 +3,9 @@ double-shoe brake also against long-shoe theory integrated numerically from the 
 distribution), a spinning drum braked to rest with its energy balance on both solvers, the
 self-locking error, defaults and validation rules."""
 
+import logging
 import math
+import re
 
 import numpy as np
 import pytest
@@ -272,7 +274,7 @@ def test_the_largest_allowed_angles_are_accepted():
     drum("DoubleShoeBrake", 1.0, shoe_beginning_angle=0, shoe_span_angle=165).check()
 
 
-def test_fixed_step_warns_when_its_newton_iteration_does_not_converge():
+def test_fixed_step_warns_when_its_newton_iteration_does_not_converge(caplog):
     # a drum braked to rest with the default 0.01 rad/s threshold: at 0.5 ms the fixed-step
     # solver's three Newton iterations cannot follow the steep tanh near standstill and the
     # drum hangs at a few hundredths of a rad/s; the run says so and counts the steps
@@ -282,8 +284,9 @@ def test_fixed_step_warns_when_its_newton_iteration_does_not_converge():
     model.add("F", "Constant", value=200.0, unit="N")
     model.connect("J.I", "brake.S")
     model.connect("F.out", "brake.F")
-    with pytest.warns(RuntimeWarning, match=r"had not converged at the end of \d+ of 2000 steps"):
+    with caplog.at_level(logging.WARNING, logger="drivetrain"):
         result = model.simulate(stop_time=1.0, solver="fixed", fixed_step=5e-4)
+    assert re.search(r"had not converged at the end of \d+ of 2000 steps", caplog.text)
     assert result.stats["unconverged_steps"] > 0.1 * result.stats["steps"]
     assert result["J.w"][-1] > 0.01  # the hang the warning is about
     settled = model.simulate(stop_time=1.0)  # the variable step brings the drum to rest

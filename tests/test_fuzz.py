@@ -30,7 +30,7 @@ def load_fuzz():
 
 
 fuzz = load_fuzz()
-EXAMPLES = fuzz.load_examples()
+EXAMPLES = {command: fuzz.load_examples(command=command) for command in ("check", "run")}
 
 
 class Hang(Exception):
@@ -39,7 +39,7 @@ class Hang(Exception):
 
 def run_case(command, index, folder):
     """(class, what the command printed on stderr) of one case."""
-    text, suffix, description = fuzz.make_case(SEED, index, EXAMPLES)
+    text, suffix, description = fuzz.make_case(SEED, index, EXAMPLES[command])
     model = folder / f"case{index}{suffix}"
     model.write_text(text, encoding="utf-8", errors="surrogatepass")
     args = [command, str(model)]
@@ -85,8 +85,8 @@ def test_fuzzed_files_through_run(tmp_path, start):
 
 def test_the_mutations_are_varied():
     """The cases cover both outcomes and many kinds of change, and repeat with the seed."""
-    descriptions = [fuzz.make_case(SEED, i, EXAMPLES)[2] for i in range(200)]
-    assert descriptions == [fuzz.make_case(SEED, i, EXAMPLES)[2] for i in range(200)]
+    descriptions = [fuzz.make_case(SEED, i, EXAMPLES["check"])[2] for i in range(200)]
+    assert descriptions == [fuzz.make_case(SEED, i, EXAMPLES["check"])[2] for i in range(200)]
     kinds = {part.strip() for d in descriptions for part in d.split(": ", 1)[1].split(",")}
     assert {"value", "key", "delete", "nest", "simulation", "truncate", "alias_bomb",
             "bytes"} <= kinds

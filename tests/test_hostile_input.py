@@ -457,7 +457,7 @@ def test_failed_run_records_the_stop_reason(tmp_path):
         model.simulate()
     partial = caught.value.partial_result
     assert partial.status == FAILED and partial.message == str(caught.value)
-    assert 0.45 < partial.time[-1] < 0.5 and len(partial) > 40
+    assert 0.45 < partial.time[-1] <= 0.5 and len(partial) > 40  # sqrt(0) at 0.5 is still finite
     partial.to_csv(tmp_path / "r.csv")
     first, header = (tmp_path / "r.csv").read_text().splitlines()[:2]
     assert first == f"# stopped: {partial.message}" and header.startswith("time,")

@@ -237,9 +237,15 @@ def flow_text(data):
     return "".join(out)
 
 
-def load_examples(names=None):
+# examples whose own run takes longer than a hang's time (the FTP-75 drive cycle: 1,874 s of
+# driving) are mutated for check only
+LONG_RUNNING = {"vehicle_ftp75"}
+
+
+def load_examples(names=None, command="check"):
     return {path.stem: path.read_text() for path in sorted(EXAMPLES.glob("*.yaml"))
-            if names is None or path.stem in names}
+            if (names is None or path.stem in names)
+            and not (command == "run" and path.stem in LONG_RUNNING)}
 
 
 # ---- the worker: runs cases in one process ----------------------------------------------------
@@ -406,12 +412,12 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.worker:
         return worker()
-    examples = load_examples(args.examples)
     results = {}
     for command, count in (("check", args.check), ("run", args.run)):
         if count:
             results[command] = fuzz(command, count, args.seed, args.workers, args.timeout,
-                                    args.keep, examples, report_every=max(1, count // 20))
+                                    args.keep, load_examples(args.examples, command),
+                                    report_every=max(1, count // 20))
     for command, counts in results.items():
         total = sum(counts[c] for c in CLASSES)
         print(f"{command}: {total} cases in {counts['seconds']} s (seed {args.seed})")

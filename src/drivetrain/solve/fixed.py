@@ -6,12 +6,14 @@ event (the step ends on it), a failure, or the end.  Python decides the modes th
 the row after the event and resumes on the same grid.
 """
 
-import warnings
+import logging
 
 import numpy as np
 
 from ..errors import SimulationError
 from . import fixed_loop
+
+LOG = logging.getLogger("drivetrain.solver")
 
 
 def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_interval,
@@ -70,9 +72,8 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
     # a few steps just after events start far from their solution; many such steps mean that
     # the step is too long for the model's steepest characteristic
     if unconverged > 0.01 * n_total:
-        warnings.warn(f"fixed-step solver: the Newton iteration had not converged at the end of "
-                      f"{unconverged} of {n_total} steps (its last correction above 1e-3 "
-                      f"relative); the results may be inaccurate: use a smaller fixed_step or "
-                      f"more nonlinear_iterations ({int(iterations)} now)", RuntimeWarning,
-                      stacklevel=2)
+        LOG.warning("fixed-step solver: the Newton iteration had not converged at the end of "
+                    "%d of %d steps (its last correction above 1e-3 relative); the results may "
+                    "be inaccurate: use a smaller fixed_step or more nonlinear_iterations (%d "
+                    "now)", unconverged, n_total, int(iterations))
     return recorder
