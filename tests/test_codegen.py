@@ -92,16 +92,25 @@ def test_a_function_longer_than_a_piece_is_cut_and_still_exact(monkeypatch):
                         (1.0, [-1.1, 0.5, 0.25, -3.0], [0] * 4, [0, 0], [0])])
 
 
-def test_an_untranslated_operation_leaves_the_model_to_casadi(caplog):
-    from drivetrain.compile.compiler import _machine_code
+def test_an_untranslated_operation_leaves_the_model_to_casadi(caplog, monkeypatch):
+    import drivetrain as dt
+    from drivetrain.codegen.evaluator import CasadiFunctions
 
     def expressions(t, y, yp, p, m):
         return [ca.erfinv(y[0] / 10)]
 
-    function = _model_function(expressions)
+    untranslatable = _model_function(expressions)
+    model = dt.Model("untranslatable")
+    model.add("J", "Inertia", inertia=1.0)
+    model.add("ground", "MechanicalRotationalReference")
+    model.add("d", "RotationalDamper")
+    model.connect("J.I", "d.R")
+    model.connect("d.C", "ground.W")
+    compiled = model.compile(use_cache=False)
+    monkeypatch.setattr(CasadiFunctions, "function", lambda self, name: untranslatable)
     with caplog.at_level(logging.WARNING, logger="drivetrain.compile"):
-        assert _machine_code([function, function, function], function, 4, 1, 1) is None
-    assert "evaluated by CasADi" in caplog.text
+        assert compiled.load() is None
+    assert "evaluated by CasADi" in caplog.text and compiled.object_code is None
 
 
 @pytest.mark.parametrize("jit_setting", ["1", "0"])
@@ -116,6 +125,7 @@ def test_a_model_runs_the_same_with_and_without_machine_code(monkeypatch, jit_se
     model.connect("J.I", "k.R")
     model.connect("k.C", "ground.W")
     compiled = model.compile()
+    compiled.load()
     assert (compiled.object_code is not None) == (jit_setting == "1")
     for solver in ("variable", "fixed"):
         result = model.simulate(stop_time=2.0, solver=solver, fixed_step=1e-3,

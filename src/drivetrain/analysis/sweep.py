@@ -122,7 +122,7 @@ def _payloads(model, points):
     for index, point in enumerate(points):
         key = repr([(path, point.get(path)) for path in structural])
         groups.setdefault(keys.setdefault(key, len(keys)), []).append(index)
-    model.compile()
+    model.compile().load()  # the machine code too: it travels with the pickle
     base = pickle.dumps(model)
     payloads = []
     for members in groups.values():
@@ -135,7 +135,7 @@ def _payloads(model, points):
         try:
             for path, value in changes:
                 variant.set(path, value)
-            variant.compile()
+            variant.compile().load()
         except ModelError:
             pass  # each variant of the group reports the error itself
         payloads.append(Payload(pickle.dumps(variant)))

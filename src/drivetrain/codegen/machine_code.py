@@ -12,7 +12,8 @@ import ctypes.util
 import functools
 import hashlib
 
-OPTIMIZATION_LEVEL = 2
+OPTIMIZATION_LEVEL = 2  # of the IR passes
+CODEGEN_LEVEL = 0       # of instruction selection and register allocation (see _target_machine)
 
 
 @functools.lru_cache(maxsize=1)
@@ -27,8 +28,10 @@ def _target_machine():
         if path:
             llvm.load_library_permanently(path)
     target = llvm.Target.from_default_triple()
-    return target.create_target_machine(opt=OPTIMIZATION_LEVEL, reloc="pic",
-                                        codemodel="jitdefault")
+    # the backend's optimising register allocator and scheduler grow faster than linearly on
+    # long straight-line code (a 2,000-block model: 15 s at level 2 against 0.5 s at level 0),
+    # while the code they produce for it runs about as fast: the IR passes did the work
+    return target.create_target_machine(opt=CODEGEN_LEVEL, reloc="pic", codemodel="jitdefault")
 
 
 def build_object(ir_module):

@@ -17,6 +17,7 @@ structure and of this package, so a cache hit compiles nothing.
 import functools
 import hashlib
 import logging
+import os
 import pathlib
 import pickle
 
@@ -31,15 +32,11 @@ SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def jit_enabled():
     """False when DRIVETRAIN_JIT is 0 (or false, no, off): no machine code, CasADi evaluates."""
-    import os
-
     return os.environ.get("DRIVETRAIN_JIT", "1").strip().lower() not in ("0", "false", "no", "off")
 
 
 def cache_dir():
     """The folder of compiled systems: DRIVETRAIN_CACHE, default ~/.cache/drivetrain."""
-    import os
-
     root = os.environ.get("DRIVETRAIN_CACHE")
     path = pathlib.Path(root) if root else pathlib.Path.home() / ".cache" / "drivetrain"
     path.mkdir(parents=True, exist_ok=True)
@@ -97,13 +94,21 @@ class CompiledSystem:
         self.object_code = None       # machine code of the hot functions (bytes), or None
         self.follows_rates = None     # bool array: algebraic unknowns found with the rates
         self.native = None            # the loaded machine code (codegen.native.NativeModel)
+        self.wants_machine_code = False  # machine code is to be generated on first load()
+        self.cache_path = None        # where this system is cached, if it is
 
     @property
     def n(self):
         return len(self.slot_names)
 
     def load(self):
-        """Link the machine code into this process (once); without it CasADi evaluates."""
+        """Link the machine code into this process (once), generating it first if the system
+        has none yet (and caching it); without machine code CasADi evaluates."""
+        if self.wants_machine_code and self.object_code is None:
+            self.object_code = _machine_code(self)
+            self.wants_machine_code = self.object_code is not None
+            if self.cache_path is not None:
+                self.save()
         if self.object_code is not None and self.native is None:
             from ..codegen import machine_code
             from ..codegen.native import NativeModel
@@ -112,33 +117,46 @@ class CompiledSystem:
             self.native = NativeModel(machine_code.load(self.object_code, accessor_symbols()))
         return self.native
 
+    def save(self):
+        """Write this system to its cache file, through a temporary file."""
+        temporary = self.cache_path.with_name(f"{self.cache_path.name}.{os.getpid()}.tmp")
+        try:
+            with open(temporary, "wb") as handle:
+                pickle.dump(self, handle)
+            os.replace(temporary, self.cache_path)
+        except OSError:  # a cache that cannot be written costs time, nothing else
+            pass
+        finally:
+            if temporary.exists():
+                temporary.unlink()
+
     def __getstate__(self):
         state = dict(self.__dict__)
-        state["native"] = None
+        state["native"] = None      # machine code is linked per process
+        state["cache_path"] = None  # the folder is this machine's
         return state
 
 
 def compile_network(flat, use_cache=True):
+    """The compiled system of a flat network, from the cache when it holds one.  Its machine
+    code is generated on first ``load()`` (a ``check`` needs none) and then cached with it."""
     key = structure_key(flat)
     path = cache_dir() / f"system_{key}.pkl"
     if use_cache and path.exists():
         try:
             with open(path, "rb") as handle:
                 compiled = pickle.load(handle)
-            compiled.load()
+            compiled.cache_path = path
             compiled.from_cache = True
             return compiled
         except Exception:  # a stale or broken cache entry is rebuilt
             pass
     compiled = _compile(flat)
     compiled.key = key
-    compiled.load()
     compiled.from_cache = False
     if use_cache:
-        temporary = path.with_suffix(".tmp")
-        with open(temporary, "wb") as handle:
-            pickle.dump(compiled, handle)
-        temporary.replace(path)
+        compiled.cache_path = path
+        compiled.save()
     return compiled
 
 
@@ -270,7 +288,7 @@ def _compile(flat):
     names = ["t", "y", "yp", "p", "m"]
 
     F = ca.vertcat(*[e for e, _, _ in system.equations])
-    dF_dy, dF_dyp = ca.jacobian(F, Y), ca.jacobian(F, YP)
+    dF_dy, dF_dyp = _jacobian(F, Y), _jacobian(F, YP)
     jac = dF_dy + cj * dF_dyp
     compiled.follows_rates = _follows_rates(dF_dy.sparsity(), dF_dyp.sparsity(),
                                             compiled.differential)
@@ -290,7 +308,7 @@ def _compile(flat):
 
     fix = [e - v for e, v, *_ in system.initials]
     compiled.initials = [(i[2], i[3], i[4], i[5]) for i in system.initials]
-    fix_jac = ca.jacobian(ca.vertcat(*fix), Y) if fix else ca.SX(0, Y.shape[0])
+    fix_jac = _jacobian(ca.vertcat(*fix), Y) if fix else ca.SX(0, Y.shape[0])
     compiled.fix_rows = np.array(fix_jac.sparsity().row(), dtype=np.int64)
     compiled.fix_cols = np.array(fix_jac.sparsity().get_col(), dtype=np.int64)
     sw = [s[0] for s in system.switched]
@@ -317,24 +335,45 @@ def _compile(flat):
                       "switched": len(sw), "jac_nnz": int(sparsity.nnz()),
                       "fix_nnz": int(fix_jac.nnz()), "sw_nnz": int(sw_jac.nnz()),
                       "instructions": sum(f.n_instructions() for f in hot + [observe])}
-    if jit_enabled():
-        compiled.object_code = _machine_code(hot, observe, len(slots), len(system.modes),
-                                             len(observed))
+    compiled.wants_machine_code = jit_enabled()
     return compiled
 
 
-def _machine_code(hot, observe, n, n_modes, n_observed):
+def _machine_code(compiled):
     """Object code of the hot functions and the observed quantities; None (CasADi evaluates
     them) when an operation has no translation."""
     from ..codegen.llvm_ir import Untranslatable
     from ..codegen.native import model_object_code
 
+    functions = [compiled.functions.function(name)
+                 for name in ("residual", "jacobian", "roots", "observe")]
+    sizes = {"y": compiled.n, "m": len(compiled.modes), "observe": compiled.sizes["observe"]}
     try:
-        return model_object_code(*hot, observe, {"y": n, "m": n_modes, "observe": n_observed})
+        return model_object_code(*functions, sizes)
     except Untranslatable as problem:
         LOG.warning("%s; this model's functions are evaluated by CasADi, which is slower",
                     problem)
         return None
+
+
+DENSE_ROW = 64  # a residual depending on more unknowns than this is differentiated on its own
+
+
+def _jacobian(F, X):
+    """dF/dX, with the rows that depend on many unknowns (the energy balance's sums, a node
+    joining thousands of ports) differentiated apart, in reverse mode.  In one Jacobian such a
+    row makes CasADi's colouring need about as many directions as there are unknowns, which
+    costs the square of the model's size (6,000 blocks: 18 s)."""
+    import casadi as ca
+
+    pattern = ca.jacobian_sparsity(F, X)
+    per_row = np.bincount(np.array(pattern.row(), dtype=int), minlength=F.shape[0])
+    dense = per_row > DENSE_ROW
+    if not dense.any() or dense.all():
+        return ca.jacobian(F, X)
+    sparse_rows, dense_rows = np.flatnonzero(~dense).tolist(), np.flatnonzero(dense).tolist()
+    stacked = ca.vertcat(ca.jacobian(F[sparse_rows], X), ca.jacobian(F[dense_rows], X))
+    return stacked[np.argsort(sparse_rows + dense_rows).tolist(), :]
 
 
 def _follows_rates(dF_dy, dF_dyp, differential):
