@@ -11,11 +11,13 @@ before or after, and their ratio (baseline / drivetrain: above 1 means drivetrai
     clutches     the reference model CoupledClutches (four clutch events), warm
     stiff        a stiff spring-damper behind a velocity source (1 s): residual evaluations
     cold         fresh processes on an empty cache folder: import, load, compile, simulate
-    cache hit    fresh processes on the filled cache, every bundled example, and `drivetrain run`
+    cache hit    fresh processes on the filled cache: import, load, compile (every bundled
+                 example, the slowest shown), and `drivetrain run First` whole
     fixed        the vehicle example on the fixed-step solver at 1 kHz: times faster than real time
 
     python benchmarks/core.py                 # everything (a few minutes)
     python benchmarks/core.py --skip-cold     # without the fresh processes
+    python benchmarks/core.py --cold-only     # only them
     python benchmarks/core.py --sizes 10 100  # chain sizes
 
 Warm times are the best of --repeat runs.  Every comparison also checks agreement with its
@@ -208,14 +210,16 @@ def bench_cold():
         for name in ("First", "sdl_vehicle"):
             code = simulate.format(path=str(EXAMPLES / f"{name}.yaml"))
             report(f"cold process, {name}", fresh(code, cache), note="empty model cache")
+        # a cache hit: import, load, the compiled system and its machine code from the cache
+        prepare = "import drivetrain as dt; dt.load({path!r}).compile().load()"
         slowest, which = 0.0, ""
         for path in sorted(EXAMPLES.glob("*.yaml")):
-            code = simulate.format(path=str(path))
+            code = prepare.format(path=str(path))
             fresh(code, cache)  # fills the cache
             seconds = fresh(code, cache)
             if seconds > slowest:
                 slowest, which = seconds, path.stem
-        report("cache hit, slowest example", slowest, note=which)
+        report("cache hit, slowest example", slowest, note=f"{which} (load and compile)")
         out = os.path.join(cache, "first.csv")
         seconds = fresh("", cache, "-m", "drivetrain.cli", "run", str(EXAMPLES / "First.yaml"),
                         "--out", out)
@@ -227,17 +231,19 @@ def main(argv=None):
     parser.add_argument("--sizes", type=int, nargs="*", default=[10, 100, 1000])
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--skip-cold", action="store_true")
+    parser.add_argument("--cold-only", action="store_true")
     args = parser.parse_args(argv)
     print(f"load average {os.getloadavg()[0]:.2f}; {'case':<24}{'drivetrain':>16}"
           f"{'baseline':>14}{'ratio':>10}")
     import drivetrain as dt
 
-    bench_first(dt, args.repeat)
-    for n in args.sizes:
-        bench_chain(dt, n, args.repeat if n < 1000 else 2)
-    bench_clutches(dt, args.repeat)
-    bench_stiff(dt)
-    bench_fixed(dt, 3)
+    if not args.cold_only:
+        bench_first(dt, args.repeat)
+        for n in args.sizes:
+            bench_chain(dt, n, args.repeat if n < 1000 else 2)
+        bench_clutches(dt, args.repeat)
+        bench_stiff(dt)
+        bench_fixed(dt, 3)
     if not args.skip_cold:
         bench_cold()
     print(f"load average {os.getloadavg()[0]:.2f}")

@@ -5,14 +5,15 @@ Jacobian and the roots; ``output_loop`` below, compiled by numba once per instal
 IDASolve for each output time and writes the rows into the recorder's arrays.  Python runs only
 when IDA stops: at a root, at a time event (IDA's stop time) or at the end of a stretch of rows.
 
-The absolute tolerances of the algebraic unknowns that follow the states are the states'
-carried over by their gains (``Runtime.algebraic_tolerances``, at every restart), and the
-rows are then made consistent again (``_refine_row``).  IDA leaves the algebraic unknowns that
-follow the states' rates (a damper's torque behind a
-stiff spring, see ``compiler._follows_rates``) out of its local error test: their error is the
-states' error over the step, and testing it forces tiny steps for no gain in accuracy.  IDA's
-id vector marks exactly those as algebraic (``IDASetId``, ``IDASetSuppressAlg``); the id vector
-serves nothing else here, since the driver never asks IDA for initial conditions.
+In models of up to DENSE_LIMIT unknowns the absolute tolerances of the algebraic unknowns
+that follow the states are the states' carried over by their gains
+(``Runtime.algebraic_tolerances``, at every restart), and the rows are then made consistent
+again (``_refine_row``, with a dense factorisation: above that size it would cost more than
+it saves, and the tolerances stay as given).  IDA leaves the algebraic unknowns that follow
+the states' rates (see ``compiler._follows_rates``) out of its local error test: their error
+is the states' error over the step, and testing it forces tiny steps for no gain in accuracy.
+IDA's id vector marks exactly those as algebraic (``IDASetId``, ``IDASetSuppressAlg``); the id
+vector serves nothing else here, since the driver never asks IDA for initial conditions.
 """
 
 import ctypes
@@ -209,10 +210,11 @@ class NativeIDA:
         self.y[:], self.yp[:] = y, yp
         self._check(self.sundials.IDAReInit(self.memory, t, self.y_vector, self.yp_vector),
                     "IDAReInit")
-        self.tolerances[:] = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
-        self._check(self.sundials.IDASVtolerances(self.memory, self.rtol, self.tolerance_vector),
-                    "IDASVtolerances")
-        self.refine = bool(np.any(self.tolerances > self.atol))
+        if self.runtime.n <= DENSE_LIMIT:  # rows are refined with a dense factorisation
+            self.tolerances[:] = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
+            self._check(self.sundials.IDASVtolerances(self.memory, self.rtol,
+                                                      self.tolerance_vector), "IDASVtolerances")
+            self.refine = bool(np.any(self.tolerances > self.atol))
 
     def advance(self, grid, start, stop, tstop, recorder):
         """Integrate over grid[start:stop] without passing tstop, recording the rows.
