@@ -121,6 +121,7 @@ class NativeIDA:
 
     def __init__(self, runtime, rtol, atol, max_step):
         self.sundials = s = library()
+        s.last_error = ""  # the messages of this run only
         self.runtime = runtime
         compiled, native = runtime.compiled, runtime.native
         n = runtime.n

@@ -25,7 +25,7 @@ INT = ctypes.c_int
 LONG = ctypes.c_long
 
 IDA_NORMAL = 1
-IDA_SUCCESS, IDA_TSTOP_RETURN, IDA_ROOT_RETURN = 0, 1, 2
+IDA_TSTOP_RETURN, IDA_ROOT_RETURN = 1, 2  # IDASolve returns 0 when it reached the output time
 CSC_MATRIX = 0
 
 # the libraries, in the order their dependencies need
@@ -63,7 +63,6 @@ _FUNCTIONS = {
     "IDASetMaxStep": (INT, [POINTER, REAL]),
     "IDASetStopTime": (INT, [POINTER, REAL]),
     "IDARootInit": (INT, [POINTER, INT, POINTER]),
-    "IDASetRootDirection": (INT, [POINTER, POINTER]),
     "IDASetNoInactiveRootWarn": (INT, [POINTER]),
     "IDAGetRootInfo": (INT, [POINTER, POINTER]),
     "IDASetLinearSolver": (INT, [POINTER, POINTER, POINTER]),
@@ -72,8 +71,6 @@ _FUNCTIONS = {
     "IDAGetNumSteps": (INT, [POINTER, ctypes.POINTER(LONG)]),
     "IDAGetNumResEvals": (INT, [POINTER, ctypes.POINTER(LONG)]),
     "IDAGetNumJacEvals": (INT, [POINTER, ctypes.POINTER(LONG)]),
-    "IDAGetNumErrTestFails": (INT, [POINTER, ctypes.POINTER(LONG)]),
-    "IDAGetNumNonlinSolvConvFails": (INT, [POINTER, ctypes.POINTER(LONG)]),
     "IDAFree": (None, [ctypes.POINTER(POINTER)]),
 }
 
