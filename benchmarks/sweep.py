@@ -12,12 +12,12 @@ variants.  Three ways, in one run of this script:
   local      dt.sweep(model, grid, processes=W)
   dask       dt.sweep(model, grid, client=Client(LocalCluster(n_workers=W, threads_per_worker=1)))
 
-The model is compiled (and its numba machine code cached) before the clock starts, as a user's
+The model is compiled (and its machine code cached) before the clock starts, as a user's
 second sweep of a model finds it; the times include starting the worker processes or the
 cluster.  The three final load speeds must agree exactly (the script exits with status 1
 otherwise).
 
-    python benchmarks/sweep.py                 # 1000 variants, 2 workers, numba on
+    python benchmarks/sweep.py                 # 1000 variants, 2 workers, machine code on
     python benchmarks/sweep.py --variants 100  # fewer (a 10 x 10 grid)
     python benchmarks/sweep.py --no-jit        # generated code as plain Python
 """
@@ -83,7 +83,7 @@ def main(argv=None):
     variants = grid(args.variants)
     points = variant_points(variants)
     settings = {"stop_time": 2.0}
-    model.simulate(**settings)  # compile, and have numba compile (or load) the machine code
+    model.simulate(**settings)  # compile, and generate (or load) the machine code
 
     started = time.perf_counter()
     serial = []
@@ -114,7 +114,7 @@ def main(argv=None):
     failed = len(local.errors) + len(remote.errors)
     jit = "off" if args.no_jit else "on"
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    print(f"{len(points)} variants, {args.workers} workers, numba {jit}, "
+    print(f"{len(points)} variants, {args.workers} workers, machine code {jit}, "
           f"{os.cpu_count()} CPUs, load average {load:.1f} at the end")
     print(f"  serial loop   {serial_time:7.2f} s  ({1000 * serial_time / len(points):.1f} ms "
           "per variant)")
