@@ -19,7 +19,7 @@ otherwise).
 
     python benchmarks/sweep.py                 # 1000 variants, 2 workers, machine code on
     python benchmarks/sweep.py --variants 100  # fewer (a 10 x 10 grid)
-    python benchmarks/sweep.py --no-jit        # generated code as plain Python
+    python benchmarks/sweep.py --no-jit        # without machine code (CasADi evaluates)
 """
 
 import argparse
