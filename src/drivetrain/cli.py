@@ -346,7 +346,13 @@ def simulate_file(source, model, args, started=None):
     log = model.log
     if args.log:
         log = "all" if "all" in args.log else list(args.log)
+    status = _status_line if sys.stderr.isatty() else (lambda text: None)
+    status(f"{source}: compiling {len(model.blocks)} blocks ...")
     compiled = model.compile()
+    if compiled.object_code is None and compiled.wants_machine_code:
+        status(f"{source}: generating machine code for {compiled.n_equations} equations ...")
+    compiled.load()
+    status("")
     compile_time = time.perf_counter() - loaded
     available = [name for name, _, logged in compiled.observables
                  if logged and not name.startswith("~")]
@@ -408,6 +414,12 @@ def plot_path(source, out):
     base = out if out else os.path.basename(str(source))
     stem = os.path.splitext(base)[0]
     return stem + ".png"
+
+
+def _status_line(text):
+    """What the command is doing, on one line of the terminal that the next one replaces."""
+    sys.stderr.write("\r\033[K" + text)
+    sys.stderr.flush()
 
 
 def summary(model, result, wall, load_time, compile_time, simulate_time, cached, saved):
