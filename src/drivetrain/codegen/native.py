@@ -52,6 +52,10 @@ class NativeModel:
 
     def __init__(self, machine):
         self.addresses = {name: machine.address(name) for name in self.NAMES}
+        # what the compiled solver loops take: the residual, Jacobian and roots by address
+        self.loop_functions = np.array([self.addresses[name]
+                                        for name in ("residual", "jacobian", "roots")],
+                                       dtype=np.int64)
         self._calls = {name: _MODEL_SIGNATURE(self.addresses[name])
                        for name in ("residual", "roots", "observe")}
         self._jacobian = _JACOBIAN_SIGNATURE(self.addresses["jacobian"])

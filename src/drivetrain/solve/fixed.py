@@ -27,10 +27,7 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
         raise SimulationError(f"simulation: fixed_step {step!r} s is longer than the run")
     record_every = max(1, int(round(output_interval / step))) if output_interval else 1
     if runtime.native is not None:
-        loop = fixed_loop.compiled_loop
-        addresses = runtime.native.addresses
-        model = np.array([addresses["residual"], addresses["jacobian"], addresses["roots"]],
-                         dtype=np.int64)
+        loop, model = fixed_loop.compiled_loop, runtime.native.loop_functions
     else:
         loop, model = fixed_loop.python_loop, runtime
     compiled = runtime.compiled

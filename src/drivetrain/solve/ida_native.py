@@ -165,9 +165,7 @@ class NativeIDA:
         self._tret = np.zeros(1)
         self._counts = {"steps": 0, "nfev": 0, "njev": 0}
         self._solve_address = s.address("IDASolve")
-        addresses = native.addresses
-        self._model = np.array([addresses["residual"], addresses["jacobian"],
-                                addresses["roots"]], dtype=np.int64)
+        self._model = native.loop_functions
         self._differential = compiled.differential.astype(np.bool_)
         self.refine = False
 
