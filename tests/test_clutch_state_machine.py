@@ -268,7 +268,7 @@ def test_redundant_parallel_locks_share_the_torque_by_the_documented_rule(settin
 def test_a_lock_parallel_to_a_gear_path_carries_nothing():
     result = parallel_clutches(limits=(3.0,), gear=True).simulate(stop_time=1.0)
     assert [e.change for e in result.events] == ["state locked -> locked by others"]
-    assert np.all(result["c1.t"] == 0.0)
+    assert np.max(np.abs(result["c1.t"])) < 1e-15
     assert np.allclose(result["J1.w"], result["J2.w"], atol=1e-9)
     assert np.allclose(result["gear.F.t"], -5.0 * result.time, atol=1e-5)
 

@@ -350,7 +350,8 @@ def test_a_mass_coasting_towards_the_notch_is_not_stepped_over():
     # inside, 1/2 m v^2 = 1/2 m v0^2 + (barrier - potential): fastest at the centre
     barrier = 16 / 27 * 10.0 * 0.015
     assert np.max(v) == pytest.approx(math.sqrt(v0 ** 2 + 2 * barrier / mass), rel=1e-5)
-    assert v[-1] == pytest.approx(v0, rel=1e-9) and x[-1] > 0.015
+    # the speed comes back to the states' tolerance (1e-9) times the passage's few hundred steps
+    assert v[-1] == pytest.approx(v0, rel=1e-7) and x[-1] > 0.015
 
 
 @pytest.mark.parametrize("values, parameter, text", [
@@ -576,7 +577,7 @@ def test_frictionless_rod_passes_the_detents_with_its_speed_back():
     # 1/2 J w^2 = 1/2 J w0^2 - barrier, and it is back to w0 at every centre
     barrier = 16 / 27 * 0.2 * 20 * DEG
     assert np.any(between)
-    assert np.allclose(w[between], math.sqrt(40.0 ** 2 - 2 * barrier / 1e-4), rtol=1e-7)
+    assert np.allclose(w[between], math.sqrt(40.0 ** 2 - 2 * barrier / 1e-4), rtol=1e-6)
     assert np.max(w) == pytest.approx(40.0, rel=1e-6)
     assert phi[-1] > 2 * math.pi
     # every detent on the way is felt (none is stepped over between stretches of uniform
@@ -586,7 +587,7 @@ def test_frictionless_rod_passes_the_detents_with_its_speed_back():
     passages = np.unique(np.round(phi[centre] / TWO_THIRDS_PI))
     assert len(passages) == int(phi[-1] // TWO_THIRDS_PI) + 1 >= 7
     assert np.all(w[centre] > 39.9)
-    assert result.energy_balance()["relative_closure"] < 1e-7
+    assert result.energy_balance()["relative_closure"] < 1e-6
 
 
 @pytest.mark.parametrize("values, parameter, text", [

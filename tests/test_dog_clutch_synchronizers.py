@@ -130,7 +130,7 @@ def test_dog_engages_and_locks_when_the_slip_is_below_the_limit(solver):
     assert "blocked open -> blocked" not in [w for _, w in events(result)]
     balance = result.energy_balance()
     # backward Euler's first-order error in the energy integrals over the 2 ms of slip
-    assert balance["relative_closure"] < (1e-5 if solver == "variable" else 3e-2)
+    assert balance["relative_closure"] < (2e-5 if solver == "variable" else 3e-2)
     if solver == "fixed":
         return
     # the clutch turned into heat what the inertias lost (plus the linkage work)

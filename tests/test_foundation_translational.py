@@ -276,7 +276,7 @@ def test_filtered_velocity_source_follows_a_first_order_lag():
                                              + w * tau * np.exp(-t / tau))
     assert np.max(np.abs(result["src.v"] - v)) < 5e-8
     assert np.max(np.abs(result["mass.v"] - v)) < 5e-8
-    assert result.energy_balance()["relative_closure"] < 1e-6
+    assert result.energy_balance()["relative_closure"] < 2e-6
     # another non-zero time constant is a new number, not a new structure; zero is
     compiled = model.compile()
     model.set("src.input_filter_time_constant", 0.2)

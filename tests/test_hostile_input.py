@@ -432,7 +432,7 @@ def test_20000_blocks_read_in_linear_time(tmp_path):
 
 # ---- 9. noise on success --------------------------------------------------------------------
 def test_large_model_runs_quietly(tmp_path, capfd):
-    path = write(tmp_path, free_inertias(40))
+    path = write(tmp_path, free_inertias(70))
     assert dt.load(path).compile().n > 120
     assert cli.main(["run", str(path)]) == 0
     out, err = capfd.readouterr()

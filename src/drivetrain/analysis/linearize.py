@@ -64,9 +64,10 @@ def linearize(model, *, at=0.0, time=None, inputs=(), outputs=()):
         t = float(at)
         runtime = Runtime(compiled, flat, start_time=t)
         y, yp = runtime.initialize(None)
-    columns = [_input_column(runtime, compiled, flat, name, t, y, yp) for name in inputs]
+    constants = [ConstantInput(flat, compiled, name, "linearize") for name in inputs]
+    columns = [_input_column(runtime, constant, t, y, yp) for constant in constants]
     linear = _LinearDae(runtime, compiled, t, y, yp, np.column_stack(columns)
-                        if columns else np.zeros((compiled.n, 0)))
+                        if columns else np.zeros((compiled.n, 0)), constants)
     names = linear.state_names
     output_names = list(outputs) or names
     C = np.zeros((len(output_names), len(names)))
@@ -87,8 +88,9 @@ def signal_label(name):
 class _LinearDae:
     """The linear system about (t, y, y'): states, A, B and the map from (dx, du) to (dy, dy')."""
 
-    def __init__(self, runtime, compiled, t, y, yp, Fu):
+    def __init__(self, runtime, compiled, t, y, yp, Fu, constants):
         self.runtime, self.t, self.y, self.yp = runtime, t, np.asarray(y), np.asarray(yp)
+        self.constants = constants
         n = compiled.n
         J0 = _dense(compiled, runtime.jacobian(t, y, yp, 0.0))
         J1 = _dense(compiled, runtime.jacobian(t, y, yp, 1.0)) - J0
@@ -171,13 +173,25 @@ class _LinearDae:
         directions_yp = self.dyp @ self.expand
         row = np.zeros(self.expand.shape[1])
         scale = 1.0 + np.max(np.abs(self.y)) if self.y.size else 1.0
+        p = self.runtime.p
         for j in range(row.size):
             h = RELATIVE_STEP * scale
-            up = self.runtime.observe(self.t, self.y + h * directions_y[:, j],
-                                      self.yp + h * directions_yp[:, j])[k]
-            down = self.runtime.observe(self.t, self.y - h * directions_y[:, j],
-                                        self.yp - h * directions_yp[:, j])[k]
-            row[j] = (up - down) / (2 * h)
+            # an input also enters the outputs directly (an output the compiler expressed in
+            # the input's value)
+            constant = self.constants[j - nk] if j >= nk else None
+            value = p[constant.p_index] if constant else 0.0
+            try:
+                values = []
+                for sign in (1.0, -1.0):
+                    if constant:
+                        p[constant.p_index] = value + sign * h / constant.factor
+                    values.append(self.runtime.observe(
+                        self.t, self.y + sign * h * directions_y[:, j],
+                        self.yp + sign * h * directions_yp[:, j])[k])
+            finally:
+                if constant:
+                    p[constant.p_index] = value
+            row[j] = (values[0] - values[1]) / (2 * h)
         return row[:nk], row[nk:]
 
 
@@ -191,9 +205,8 @@ def _input_label(name):
     return name if name.endswith(".out") else f"{name}.out"
 
 
-def _input_column(runtime, compiled, flat, name, t, y, yp):
-    """dF/du for the Constant block ``name`` (u its output in SI units)."""
-    constant = ConstantInput(flat, compiled, name, "linearize")
+def _input_column(runtime, constant, t, y, yp):
+    """dF/du for a Constant block (u its output in SI units)."""
     p = runtime.p
     value = p[constant.p_index]
     h = RELATIVE_STEP * (1.0 + abs(value))

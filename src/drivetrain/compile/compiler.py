@@ -27,6 +27,7 @@ from ..codegen.evaluator import CasadiFunctions
 from ..errors import StructureError
 
 LOG = logging.getLogger("drivetrain.compile")
+VELOCITY_UNITS = ("rad/s", "m/s")
 SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -71,6 +72,7 @@ class CompiledSystem:
         self.slot_names = []          # name of each entry of y
         self.slot_units = []
         self.differential = None      # bool array: y[i] has a derivative in the DAE
+        self.velocities = None        # bool array: y[i] is an angular or linear velocity
         self.guesses = None           # start values of y for the initialisation
         self.parameters = []          # (path, name, size or None, offset)
         self.n_parameters = 0
@@ -248,10 +250,17 @@ def _compile(flat):
     structure.check_structure(system)
     n_before = len(system.equations)
     reduction = structure.pantelides(system)
+    n_differentiated = len(system.equations) - n_before
     point = _start_point(system, ca)
     dummies = structure.select_dummy_derivatives(system, reduction, point)
 
     compiled = CompiledSystem()
+    slots, rates = _layout(system, dummies, ca)
+    # an unknown whose derivative is itself an unknown (a dummy derivative) stays, with it
+    in_y = {v.name for v, _ in slots}
+    explicit = [v.name for v, differential in slots if not differential
+                and system.derivative_of.get(v.name) not in in_y]
+    structure.eliminate_explicit(system, explicit, {r.name() for r in rates})
     slots, derivative_symbols = _layout(system, dummies, ca)
     if len(slots) != len(system.equations):
         raise StructureError(
@@ -260,10 +269,11 @@ def _compile(flat):
     compiled.slot_names = [v.name for v, _ in slots]
     compiled.slot_units = [v.unit for v, _ in slots]
     compiled.differential = np.array([d for _, d in slots], dtype=bool)
+    compiled.velocities = np.array([v.unit in VELOCITY_UNITS for v, _ in slots], dtype=bool)
     compiled.guesses = np.array([v.guess for v, _ in slots], dtype=float)
     compiled.n_equations = len(system.equations)
     compiled.equation_labels = [(path, label) for _, path, label in system.equations]
-    compiled.n_differentiated = len(system.equations) - n_before
+    compiled.n_differentiated = n_differentiated
     compiled.dummies = sorted(dummies)
     index = {name: i for i, name in enumerate(compiled.slot_names)}
     compiled.accumulators = (index[supplied.name()], index[dissipated.name()])
@@ -301,6 +311,8 @@ def _compile(flat):
     compiled.zero_crossings = [(p, l) for _, p, l in system.zero_crossings]
     compiled.guards = [(p, m) for _, p, m in system.guards]
     observed = [o[1] for o in system.outputs]
+    # d2E/dy2 of the stored energy: the masses and inertias of the velocities (project())
+    total_stored_y = next(o[1] for o in system.outputs if o[0] == "~energy.stored")
     compiled.observables = [(o[0], o[2], o[3]) for o in system.outputs]
     obs_index = {o[0]: i for i, o in enumerate(system.outputs)}
     compiled.energy_columns = (obs_index["~energy.stored"], obs_index["~energy.dissipated_power"],
@@ -329,7 +341,9 @@ def _compile(flat):
             ca.Function("fixings_jacobian", inputs, [fix_jac]),
             ca.Function("switched", inputs, [vector(sw)]),
             ca.Function("switched_active", inputs, [vector(sw_active)]),
-            ca.Function("switched_jacobian", inputs, [sw_jac])]
+            ca.Function("switched_jacobian", inputs, [sw_jac]),
+            ca.Function("stored_curvature", inputs,
+                        [ca.densify(ca.diag(ca.hessian(total_stored_y, Y)[0]))])]
     compiled.functions = CasadiFunctions({f.name(): f.serialize() for f in hot + cold})
     compiled.sizes = {"roots": len(roots), "observe": len(observed), "fixings": len(fix),
                       "switched": len(sw), "jac_nnz": int(sparsity.nnz()),

@@ -10,6 +10,8 @@
 4. ``select_dummy_derivatives``: for the differentiated equations, chooses which highest
    derivatives become algebraic unknowns (Mattsson and Soederlind 1993), by a pivoted QR of
    their numeric Jacobian at the start point.
+5. ``eliminate_explicit``: algebraic unknowns that one equation gives explicitly (a port's
+   torque, a damper's, a spring's) are substituted out, so the solvers see few unknowns.
 """
 
 import casadi as ca
@@ -376,3 +378,158 @@ def _independent_columns(exprs, symbols, system, point):
     scale = diag[0] if diag.size and diag[0] > 0 else 1.0
     rank = int(np.sum(diag > 1e-9 * scale))
     return sorted(pivots[:rank].tolist())
+
+
+# ---- explicit algebraic unknowns ------------------------------------------------------------
+def eliminate_explicit(system, candidates, rates):
+    """Substitute out the algebraic unknowns that a linear equation gives explicitly; returns
+    the set of eliminated names.
+
+    An unknown x qualifies when it enters every equation linearly (its coefficients hold no
+    unknowns), and some equation c*x + h = 0 that is linear in all its unknowns holds it with
+    a constant coefficient c: then x = -h/c.  A port's torque, a damper's or a linear
+    spring's, a velocity that a gear relates to another, are such unknowns.  Substituting a
+    linear definition into linear appearances changes nothing that Newton's method sees, so
+    the consistent initialisation finds the same state as on the whole system; an unknown
+    inside a nonlinear characteristic (a friction law) stays.  Each equation gives at most one
+    unknown, the blocks' own equations chosen before the node balances (a port's torque comes
+    from its block; the node balance stays as the equation of motion).  Definitions that
+    depend on each other in a cycle (an algebraic loop) stay equations; the others are
+    resolved in order of dependence and substituted everywhere.  The energy accumulators'
+    equations are bookkeeping: they neither define an unknown nor count as an appearance.
+    ``rates`` names the derivatives that are the rates y' of the states: an unknown that an
+    initial-value condition or a switched constraint holds is never defined by them."""
+    unknowns = set(system.by_name)
+    physical = [i for i, (_, path, _) in enumerate(system.equations) if path != "energy"]
+    # the unknowns of a block with modes (a clutch, a hard stop) stay, with its equations:
+    # their values in each mode come from the block's own equations, exactly, and the
+    # consistent state after its events is found on them
+    modes = {symbol.name() for *_, symbol in system.modes}
+    switching = {path for expr, path, _ in system.equations
+                 if any(n in modes for n in symbol_names(expr, system))}
+    candidates = [n for n in candidates if _owner(n) not in switching]
+    linear = _entering_linearly(system, physical, candidates, unknowns | modes)
+    # an unknown given by rates stays where the energy balance holds it nonlinearly (a power
+    # F v): the consistent state after an event must meet that balance in the rates too
+    energy = [i for i, (_, path, _) in enumerate(system.equations) if path == "energy"]
+    linear_in_energy = (_entering_linearly(system, energy, list(linear), unknowns | modes)
+                        if energy else linear)
+    # the initial-value conditions and the switched constraints are read with y alone: what
+    # they hold must not be given by the rates
+    held = set()
+    for expressions in ([i[0] for i in system.initials], [i[1] for i in system.initials],
+                        [s[0] for s in system.switched], [s[1] for s in system.switched]):
+        for expr in expressions:
+            held.update(symbol_names(expr))
+    chosen = {}  # equation index -> (variable name, coefficient)
+    taken = set()
+    for rank in range(3):  # the unknown's own block's equations, other blocks', node balances
+        for i in physical:
+            expr, path, _ = system.equations[i]
+            if i in chosen or (path == "node") != (rank == 2):
+                continue
+            names = [n for n in symbol_names(expr, system) if n in linear and n not in taken
+                     and (rank != 0 or _owner(n) == path)]
+            inside = symbol_names(expr, system)
+            if not names or path in switching or not _is_linear(expr, inside, system, unknowns):
+                continue
+            with_rates = any(n in rates for n in inside)
+            for name in names:
+                if with_rates and (name in held or name not in linear_in_energy):
+                    continue
+                coefficient = ca.jacobian(expr, system.by_name[name].symbol)
+                if coefficient.is_constant() and float(coefficient) != 0.0:
+                    chosen[i] = (name, float(coefficient))
+                    taken.add(name)
+                    break
+    rows = list(chosen)
+    names = [chosen[i][0] for i in rows]
+    definitions = []
+    for i in rows:
+        name, coefficient = chosen[i]
+        expr, symbol = system.equations[i][0], system.by_name[name].symbol
+        definitions.append(-ca.substitute(expr, symbol, ca.SX(0.0)) / coefficient)
+    keep = _acyclic(definitions, {name: k for k, name in enumerate(names)})
+    rows = [i for i, k in zip(rows, keep) if k]
+    names = [n for n, k in zip(names, keep) if k]
+    definitions = [d for d, k in zip(definitions, keep) if k]
+    if not names:
+        return set()
+    sequence = _dependence_order(definitions, {name: k for k, name in enumerate(names)})
+    symbols = [system.by_name[names[k]].symbol for k in sequence]
+    resolved, _ = ca.substitute_inplace(symbols, [definitions[k] for k in sequence], [], False)
+    dropped = set(rows)
+    system.equations = [e for i, e in enumerate(system.equations) if i not in dropped]
+    substitute_everywhere(system, symbols, resolved)
+    eliminated = set(names)
+    system.variables = [v for v in system.variables if v.name not in eliminated]
+    for name in eliminated:
+        del system.by_name[name]
+    return eliminated
+
+
+def _entering_linearly(system, rows, candidates, unknowns):
+    """The candidates whose coefficient in each of the equations ``rows`` holds none of
+    ``unknowns``."""
+    if not rows or not candidates:
+        return set()
+    F = ca.vertcat(*[system.equations[i][0] for i in rows])
+    X = ca.vertcat(*[system.by_name[n].symbol for n in candidates])
+    coefficients = ca.jacobian(F, X)
+    columns = coefficients.sparsity().get_col()
+    nonlinear = {candidates[c] for c, entry in zip(columns, coefficients.nonzeros())
+                 if not entry.is_constant() and _holds_unknown(entry, unknowns)}
+    return set(candidates) - nonlinear
+
+
+def _is_linear(expr, names, system, unknowns):
+    """Whether expr is affine in every unknown it holds."""
+    inside = [system.by_name[n].symbol for n in names if n in unknowns]
+    gradient = ca.jacobian(expr, ca.vertcat(*inside))
+    return not any(_holds_unknown(entry, unknowns) for entry in gradient.nonzeros()
+                   if not entry.is_constant())
+
+
+def _holds_unknown(expr, unknowns):
+    return any(s.name() in unknowns for s in ca.symvar(expr))
+
+
+def _dependencies(definitions, position):
+    """For each definition, the positions of the other defined unknowns it refers to."""
+    return [[position[n] for n in symbol_names(d) if n in position] for d in definitions]
+
+
+def _acyclic(definitions, position):
+    """False for the definitions inside a cycle of mutual dependence."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    edges = [(k, j) for k, deps in enumerate(_dependencies(definitions, position)) for j in deps]
+    n = len(definitions)
+    if not edges:
+        return [True] * n
+    rows, cols = zip(*edges)
+    graph = sp.csr_matrix((np.ones(len(edges)), (rows, cols)), shape=(n, n))
+    _, labels = connected_components(graph, directed=True, connection="strong")
+    sizes = np.bincount(labels)
+    return (sizes[labels] == 1).tolist()
+
+
+def _dependence_order(definitions, position):
+    """Positions ordered so that each definition comes after those it refers to."""
+    dependencies = _dependencies(definitions, position)
+    users = [[] for _ in definitions]
+    waiting = [len(deps) for deps in dependencies]
+    for k, deps in enumerate(dependencies):
+        for j in deps:
+            users[j].append(k)
+    ready = [k for k, count in enumerate(waiting) if count == 0]
+    sequence = []
+    while ready:
+        k = ready.pop()
+        sequence.append(k)
+        for user in users[k]:
+            waiting[user] -= 1
+            if waiting[user] == 0:
+                ready.append(user)
+    return sequence

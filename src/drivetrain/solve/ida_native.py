@@ -7,9 +7,11 @@ when IDA stops: at a root, at a time event (IDA's stop time) or at the end of a 
 
 In models of up to DENSE_LIMIT unknowns the absolute tolerances of the algebraic unknowns
 that follow the states are the states' carried over by their gains
-(``Runtime.algebraic_tolerances``, at every restart), and the rows are then made consistent
-again (``_refine_row``, with a dense factorisation: above that size it would cost more than
-it saves, and the tolerances stay as given).  IDA leaves the algebraic unknowns that follow
+(``Runtime.algebraic_tolerances``, at every restart), and every row is made consistent with
+its states again (``_refine_row``, with a dense factorisation: above that size it would cost
+more than it saves, and the tolerances stay as given): the rates and the algebraic unknowns
+then satisfy the equations as they do at IDA's steps, instead of being interpolated (the
+torque at an inertia, J w', is read from a rate).  IDA leaves the algebraic unknowns that follow
 the states' rates (see ``compiler._follows_rates``) out of its local error test: their error
 is the states' error over the step, and testing it forces tiny steps for no gain in accuracy.
 IDA's id vector marks exactly those as algebraic (``IDASetId``, ``IDASetSuppressAlg``); the id
@@ -27,6 +29,7 @@ from .sundials import CSC_MATRIX, IDA_NORMAL, library
 
 DENSE_LIMIT = 120   # unknowns above which the sparse direct solver (SuperLU_MT) is used
 MAX_STEPS = 100000  # steps IDA may take between two output times
+CONSISTENT = 1e-14  # a row's residual below this (relative to its state) is left as it is
 
 
 @numba.njit(cache=True)
@@ -81,7 +84,7 @@ def _refine_row(refinement, model, t, y, yp, p, m, differential, jac_rows, jac_c
     yp_before[:] = yp
     _residual(model, t, y, yp, p, m, r)
     before = np.max(np.abs(r))
-    if before == 0.0:
+    if before <= CONSISTENT * (1.0 + np.max(np.abs(y))):  # consistent already (an IDA step)
         return
     for attempt in range(2):
         if not factored[0]:
@@ -213,7 +216,7 @@ class NativeIDA:
             self.tolerances[:] = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
             self._check(self.sundials.IDASVtolerances(self.memory, self.rtol,
                                                       self.tolerance_vector), "IDASVtolerances")
-            self.refine = bool(np.any(self.tolerances > self.atol))
+            self.refine = True
 
     def advance(self, grid, start, stop, tstop, recorder):
         """Integrate over grid[start:stop] without passing tstop, recording the rows.

@@ -132,6 +132,9 @@ class Runtime:
     def switched_jacobian(self, t, y, yp):
         return self._cold("switched_jacobian", self._swj, t, y, yp)
 
+    def stored_curvature(self, t, y, yp):
+        return self._cold("stored_curvature", np.zeros(self.n), t, y, yp)
+
     # ---- states --------------------------------------------------------------------------
     def initialize(self, recorder):
         """Consistent state at the start time, then the blocks' initial mode decisions."""
@@ -153,9 +156,13 @@ class Runtime:
         j0 = self.jacobian(t, y, yp, 0.0)
         j1 = self.jacobian(t, y, yp, 1.0) - j0
         diff = np.flatnonzero(self.compiled.differential)
+        # a velocity's weight is its mass or inertia: the curvature of the stored (kinetic)
+        # energy; any other unknown (a position) weighs its largest coefficient of a rate
         mass = np.zeros(self.n)
         np.maximum.at(mass, self.compiled.jac_cols, np.abs(j1))
-        weight = mass[diff]
+        curvature = self.stored_curvature(t, y, yp)
+        kinetic = (curvature > 0.0) & self.compiled.velocities
+        weight = np.where(kinetic, curvature, mass)[diff]
         floor = 1e-9 * (weight.max() if weight.size and weight.max() > 0 else 1.0)
         weight = np.maximum(weight, floor)
         hard = [k for k, must in enumerate(self.musts) if must] if keep_required else []

@@ -105,7 +105,20 @@ def tension_transition(component, state, names, what):
     """New value of ``tension_lost`` (or None): 1 while some end's tension is below zero; warn
     when an end loses tension."""
     current = state.mode("tension_lost")
-    slack = [end for end, name in names.items() if state[name] < 0.0]
+    # at its crossing a tension may be exactly 0: it is then on the side being entered, the
+    # opposite of the side it was on at the last decision where it was not 0
+    if state.initial or not hasattr(component, "_tension_sides"):
+        component._tension_sides = {}
+    sides = component._tension_sides
+    slack = []
+    for end, name in names.items():
+        tension = state[name]
+        if tension != 0.0:
+            sides[end] = tension > 0.0
+            if tension < 0.0:
+                slack.append(end)
+        elif sides.get(end, False):
+            slack.append(end)
     new = LOST if slack else TAUT
     if new == current:
         return None
