@@ -140,6 +140,47 @@ def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations
         + "; ".join(labels or ["(the iteration did not converge)"]))
 
 
+RATE_STEP = 1e-7  # relative time step of the one-sided difference in ``rates_after``
+
+
+def rates_after(runtime, t, y, yp):
+    """The rates y' of every unknown just after t, at a consistent state (y, y'), for the
+    modes as they are now.
+
+    The rates of the algebraic unknowns are not part of F = 0; an integrator restarting from
+    (y, y') predicts with them.  After an input's kink (a ramp starting, a limit reached) they
+    jump, and a restart that keeps the old ones fails its first error tests at any step size.
+    Differentiating F = 0 along the solution, F_t + F_x x' + F_z z' + F_x' x'' = 0, gives z'
+    and x'' from the matrix (F_z, F_x'); F_t + F_x x' is a one-sided difference forward in
+    time, so that it is the slope after the kink.  A differential unknown whose rate no
+    equation of the current modes contains (a clutch's sliding side, which only a lock
+    differentiates) is an algebraic one here.  A singular matrix leaves y' as it is."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    c = runtime.compiled
+    j0 = runtime.jacobian(t, y, yp, 0.0)
+    j1 = runtime.jacobian(t, y, yp, 1.0) - j0
+    rated = np.zeros(c.n, dtype=bool)
+    rated[c.jac_cols[j1 != 0.0]] = True
+    rated &= c.differential
+    matrix = sp.csc_matrix((np.where(rated[c.jac_cols], j1, j0), (c.jac_rows, c.jac_cols)),
+                           shape=(c.n, c.n))
+    try:
+        solve = spla.splu(matrix).solve
+    except RuntimeError:
+        return yp
+    delta = RATE_STEP * (1.0 + abs(t))
+    ahead = np.where(rated, y + delta * yp, y)
+    change = (runtime.residual(t + delta, ahead, yp) - runtime.residual(t, y, yp)) / delta
+    solution = solve(-change)
+    if not np.all(np.isfinite(solution)):
+        return yp
+    yp = np.array(yp, dtype=float)
+    yp[~rated] = solution[~rated]
+    return yp
+
+
 def forward_substitution(runtime, t, y, yp, iterations=20):
     """A better starting point for the initial solve: the algebraic unknowns that follow from
     one equation each, given what is known, in the order they can be computed.

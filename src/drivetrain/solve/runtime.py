@@ -10,7 +10,8 @@ import numpy as np
 
 from ..core.component import Component
 from ..errors import SimulationError
-from .initialize import Problem, RedundantMusts, conflict, forward_substitution, solve_consistent
+from .initialize import (Problem, RedundantMusts, conflict, forward_substitution, rates_after,
+                         solve_consistent)
 
 MAX_MODE_ITERATIONS = 20
 LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this times the states'
@@ -148,7 +149,8 @@ class Runtime:
         return y, yp
 
     def project(self, t, y, yp, keep_required=False):
-        """The consistent state nearest (mass-weighted) to y after a mode change; with
+        """The consistent state nearest (mass-weighted) to y after a mode change or an input's
+        jump or kink, with the rates of all unknowns as they are just after t; with
         ``keep_required`` (at the start) the required initial values hold exactly."""
         j0 = self.jacobian(t, y, yp, 0.0)
         j1 = self.jacobian(t, y, yp, 1.0) - j0
@@ -160,8 +162,9 @@ class Runtime:
         weight = np.maximum(weight, floor)
         hard = [k for k, must in enumerate(self.musts) if must] if keep_required else []
         reference = np.array(y)
-        return self._solve_keeping(t, y, yp, hard, lambda kept: Problem(
+        y, yp = self._solve_keeping(t, y, yp, hard, lambda kept: Problem(
             kept, [], reference=reference, reference_weight=weight))
+        return y, rates_after(self, t, y, yp)
 
     def _solve_keeping(self, t, y, yp, hard, problem_for):
         """solve_consistent with the required values ``hard``; required values implied by the
