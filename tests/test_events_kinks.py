@@ -195,6 +195,42 @@ def test_a_saturation_leaves_its_limit_when_the_input_comes_back(settings):
     assert result["sat.out"][-1] == pytest.approx(LIMIT - SLOPE_B * 0.25, rel=1e-6)
 
 
+@pytest.mark.parametrize("settings", SOLVERS, ids=IDS)
+def test_a_linear_lookup_makes_the_spring_velocity_jump_at_each_breakpoint(settings):
+    """torque = f(ramp), f linear through (0, 0), (0.2, 8), (0.6, 4), held beyond: its rate is
+    40, -10, then 0 N*m/s; the spring's velocity T'/k jumps where the input crosses a
+    breakpoint (a state event: the block does not know when its input gets there)."""
+    m = dt.Model("lookup")
+    m.add("g", "MechanicalRotationalReference")
+    m.add("src", "IdealTorqueSource")
+    m.add("k", "RotationalSpring", spring_rate=K)
+    m.add("d", "RotationalDamper", damping_coefficient=D)
+    m.add("J", "Inertia", inertia=J)
+    m.add("u", "Ramp", slope=1.0)
+    m.add("f", "Lookup1D", breakpoints=[0.0, 0.2, 0.6], table=[0.0, 8.0, 4.0],
+          extrapolation="from_last_point")
+    m.connect("u.out", "f.in")
+    m.connect("f.out", "src.S")
+    m.connect("src.C", "g.W")
+    m.connect("src.R", "k.R")
+    m.connect("k.C", "d.R")
+    m.connect("d.C", "J.I")
+    result = m.simulate(stop_time=1.0, output_interval=1e-3, log="all", **settings)
+    assert rows(result, "k.w", 0.0, 0.2 - 1e-6)[1] == pytest.approx(40 / K, rel=1e-9)
+    assert rows(result, "k.w", 0.2 + 1e-6, 0.6 - 1e-6)[1] == pytest.approx(-10 / K, rel=1e-9)
+    assert rows(result, "k.w", 0.6 + 1e-6, 1.0)[1] == pytest.approx(0.0, abs=1e-9)
+    # J w' = T: 40 t^2/2 up to 0.2 s (0.8 N*m*s), then 8 s - 5 s^2 up to s = 0.4 (2.4), then
+    # 4 N*m for 0.4 s (1.6)
+    exact = (0.8 + 2.4 + 1.6) / J
+    close = dict(rel=1e-6) if settings["solver"] == "variable" else dict(rel=1e-3)
+    assert result["J.w"][-1] == pytest.approx(exact, **close)
+    assert result.events == []  # the pieces of a table are not modes a user reads
+    if settings["solver"] == "variable":
+        assert result.stats["restarts"] == 3  # the start and two breakpoints
+    assert result.energy_balance()["relative_closure"] < (1e-6 if settings["solver"] ==
+                                                          "variable" else 1e-3)
+
+
 # ---- C: a first-generation model, converted: a normalised pressure ramp on a clutch ------------
 FIRST_GENERATION = {
     "format_version": 1, "name": "clutch ramp",

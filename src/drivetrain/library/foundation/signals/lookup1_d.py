@@ -4,7 +4,8 @@ from drivetrain import units
 from drivetrain.core import Choice, Param, SignalIn, SignalOut
 from drivetrain.library.foundation.signals._math import (
     MathBlock, optional_unit, unit_parameter)
-from drivetrain.library.foundation.signals._tables import table_parameters, table_value
+from drivetrain.library.foundation.signals._tables import (
+    segment_crossings, segment_of, table_parameters, table_value)
 
 
 class Lookup1D(MathBlock):
@@ -26,6 +27,12 @@ class Lookup1D(MathBlock):
     output unit for checking against the input the output feeds (empty: no check).  The input
     itself is not checked: it is taken as an SI number.  The coefficients are computed from the
     values, so changing a value does not recompile.
+
+    The piece that holds (``segment``: -1 below the table, i between breakpoints i and i + 1,
+    n - 1 above it) is decided at events: the input crossing a breakpoint is a zero crossing.
+    Between two events the output is one polynomial of the input, so its rate never jumps
+    inside a step (linear interpolation has a kink at every breakpoint, and any interpolation
+    at the table's ends).
     """
 
     ports = (SignalIn("in"), SignalOut("out"))
@@ -58,5 +65,17 @@ class Lookup1D(MathBlock):
         return table_parameters(x, y, self.values["interpolation"], self.values["extrapolation"])
 
     def build(self, b):
-        value = table_value(b.port("in").u, b.derived, self.values["interpolation"])
+        u = b.port("in").u
+        segment = b.mode("segment", initial=0, log=False)
+        value = table_value(u, b.derived, self.values["interpolation"], segment=segment)
         b.equation(b.port("out").u - value)
+        b.output("input", u, "1", log=False)
+        below, above = segment_crossings(u, b.derived("x"), segment)
+        b.zero_crossing(below, "breakpoint below")
+        b.zero_crossing(above, "breakpoint above")
+
+    def transition(self, state):
+        breaks = self._si("breakpoints", "breakpoints_unit")
+        current = int(state.mode("segment"))
+        new = segment_of(state["input"], breaks, None if state.initial else current)
+        return {"segment": new} if new != current else None

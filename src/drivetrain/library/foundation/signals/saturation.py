@@ -12,15 +12,16 @@ ON_LIMIT = 1e-9  # relative to the limit (absolute below 1): "on the limit"
 class Saturation(MathBlock):
     """out = min(max(in, lower_limit), upper_limit) (SI numbers); upper_limit > lower_limit.
 
-    Which of the three pieces holds (``mode``: linear, upper, lower) is decided at events: the
-    input reaching a limit is a zero crossing, and between two events the equation is that of
-    one piece, so that its rate (d out/dt = d in/dt, or 0 when limited) never jumps inside a
-    step.  A model that differentiates the output (a torque source on a spring: the spring's
-    velocity is the torque's rate over the stiffness) gets its velocity jump at the event.
+    Which of the three pieces holds (``mode``: linear, upper limit, lower limit) is decided at
+    events: the input reaching a limit is a zero crossing, and between two events the equation
+    is that of one piece, so that its rate (d out/dt = d in/dt, or 0 when limited) never jumps
+    inside a step.  A model that differentiates the output (a torque source on a spring: the
+    spring's velocity is the torque's rate over the stiffness) gets its velocity jump at the
+    event.
 
-    A limit is left again when the input is back inside by a hair (``ON_LIMIT`` relative): the
-    state re-initialised at the event may sit a round-off on either side of the limit, and the
-    hysteresis keeps it from switching straight back.
+    A limit is left again once the input is back inside it by 2e-9 of the limit (absolute for
+    limits below 1): the state re-initialised at the event may sit a round-off on either side
+    of the limit, and this hysteresis keeps it from switching straight back.
     """
 
     ports = (SignalIn("in"), SignalOut("out"))
