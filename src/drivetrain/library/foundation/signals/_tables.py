@@ -1,6 +1,7 @@
 """Tables shared by TimeTable and Lookup1D: interpolation coefficients (computed from parameter
 values, so that changing a table value does not recompile), the CasADi lookup as a chain of
-``if_else`` over the segments, and reading a two-column CSV file.
+``if_else`` over the segments (chosen by the input, or by a mode that events decide, with the
+zero crossings and the decision rule for that mode), and reading a two-column CSV file.
 
 Every segment i (between breakpoints x[i] and x[i+1]) is the polynomial
 
@@ -240,123 +241,14 @@ def segment_crossings(u, breaks, segment):
     return below, above
 
 
-def segment_of(u, breaks, current=None):
+def segment_of(u, breaks, current):
     """The piece of a table (-1 below, i between breakpoints i and i + 1, n - 1 above) that
-    holds for the number u.  With ``current`` (at an event), that piece is kept while u is
-    within half a band of it: its crossings sit a band outside, so u is then not at one."""
+    holds for the number u at an event, the piece ``current`` before it.  That piece is kept
+    while u is within half a band of it (its crossings sit a band outside, so u is then not at
+    one of them, and a value on a breakpoint stays where it was); else the piece u is in."""
     n = len(breaks)
-    if current is not None:
-        low = breaks[current] - _band(breaks[current]) / 2 if current >= 0 else -math.inf
-        high = breaks[current + 1] + _band(breaks[current + 1]) / 2 if current + 1 < n \
-            else math.inf
-        if low < u < high:
-            return current
-    return int(np.searchsorted(breaks, u, side="right")) - 1
-
-
-# ---- files ----------------------------------------------------------------------------------
-def read_two_columns(text, where):
-    """(first column, second column) of a CSV file of numbers; an optional header row, blank
-    lines and lines starting with '#' are skipped."""
-    path = pathlib.Path(text).expanduser()
-    try:
-        with open(path, newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except OSError as problem:
-        raise ParameterError(f"{where}: cannot read {text!r} ({problem.strerror or problem})") \
-            from None
-    except (UnicodeDecodeError, csv.Error) as problem:
-        raise ParameterError(f"{where}: {text!r} is not a CSV text file ({problem})") from None
-    first, second = [], []
-    header_allowed = True
-    for line, row in enumerate(rows, start=1):
-        cells = [cell.strip() for cell in row]
-        if not any(cells) or cells[0].startswith("#"):
-            continue
-        while cells and not cells[-1]:
-            cells.pop()
-        numbers = []
-        for cell in cells:
-            try:
-                numbers.append(float(cell))
-            except ValueError:
-                numbers = None
-                break
-        if numbers is None:
-            if header_allowed:
-                header_allowed = False
-                continue
-            raise ParameterError(f"{where}: {text!r} line {line}: expected two numbers, got "
-                                 f"{','.join(row)!r}")
-        header_allowed = False
-        if len(numbers) != 2:
-            raise ParameterError(f"{where}: {text!r} line {line}: expected two columns (time, "
-                                 f"value), got {len(numbers)}")
-        if not all(math.isfinite(v) for v in numbers):
-            raise ParameterError(f"{where}: {text!r} line {line}: numbers must be finite")
-        first.append(numbers[0])
-        second.append(numbers[1])
-    if not first:
-        raise ParameterError(f"{where}: {text!r} holds no rows of numbers")
-    return tuple(first), tuple(second)
-
-
-# ---- a complete one-dimensional table ---------------------------------------------------------
-def table_parameters(x, y, interpolation, extrapolation, prefix=""):
-    """The derived parameters of a 1-D table (breakpoints, segment coefficients, end values and
-    end slopes), keyed with ``prefix``; ``table_value`` evaluates them."""
-    x, y = as_tuple(x), as_tuple(y)
-    if interpolation == "linear":
-        coefficients = linear_coefficients(x, y)
-    else:
-        slopes = pchip_slopes(x, y) if interpolation == "cubic" else spline_slopes(x, y)
-        coefficients = hermite_coefficients(x, y, slopes)
-    _, delta = secants(x, y)
-    hold = extrapolation == "from_last_point"
-    derived = {"x": x, "y_first": y[0], "y_last": y[-1],
-               "slope_first": 0.0 if hold else float(delta[0]),
-               "slope_last": 0.0 if hold else float(delta[-1])}
-    for k, c in enumerate(coefficients):
-        derived[f"c{k}"] = as_tuple(c)
-    return {prefix + key: value for key, value in derived.items()}
-
-
-def table_value(u, derived, interpolation, prefix="", segment=None):
-    """The table of ``table_parameters`` at ``u``; ``derived(name)`` gives a derived symbol
-    (``Builder.derived``).  Outside the breakpoints: the end value plus the end slope.
-
-    The piece is the one that contains u, or with ``segment`` (an expression) the one it names:
-    -1 below the table, i between breakpoints i and i + 1, n - 1 above (``segment_of``)."""
-    x = derived(prefix + "x")
-    n = x.shape[0]
-    count = 2 if interpolation == "linear" else 4
-    inside = segment_chain(u, x, [derived(f"{prefix}c{k}") for k in range(count)], segment)
-    below = derived(prefix + "y_first") + derived(prefix + "slope_first") * (u - x[0])
-    above = derived(prefix + "y_last") + derived(prefix + "slope_last") * (u - x[n - 1])
-    is_below, is_above = (u < x[0], u > x[n - 1]) if segment is None else \
-        (segment == -1, segment == n - 1)
-    return ca.if_else(is_below, below, ca.if_else(is_above, above, inside))
-
-
-def segment_ends(breaks, segment):
-    """(lower, upper) breakpoint of the piece ``segment`` names (as in ``table_value``), as
-    expressions; the pieces outside the table have None for their open end."""
-    n = breaks.shape[0]
-    lower, upper = breaks[0], breaks[n - 1]
-    for i in range(n - 1):
-        lower = ca.if_else(segment == i, breaks[i], lower)
-        upper = ca.if_else(segment == i, breaks[i + 1], upper)
-    return lower, upper
-
-
-def segment_of(u, breaks, current=None, band=0.0):
-    """The piece of a table (-1 below, i between breakpoints i and i + 1, n - 1 above) that
-    holds for the number u; with ``current``, that piece is kept while u is within band/2 of
-    it (a hysteresis for decisions at events)."""
-    n = len(breaks)
-    if current is not None:
-        low = breaks[current] if current >= 0 else -math.inf
-        high = breaks[current + 1] if current + 1 < n else math.inf
-        if low - band / 2 < u < high + band / 2:
-            return current
+    low = breaks[current] - _band(breaks[current]) / 2 if current >= 0 else -math.inf
+    high = breaks[current + 1] + _band(breaks[current + 1]) / 2 if current + 1 < n else math.inf
+    if low < u < high:
+        return current
     return int(np.searchsorted(breaks, u, side="right")) - 1

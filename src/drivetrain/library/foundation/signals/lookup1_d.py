@@ -77,5 +77,5 @@ class Lookup1D(MathBlock):
     def transition(self, state):
         breaks = self._si("breakpoints", "breakpoints_unit")
         current = int(state.mode("segment"))
-        new = segment_of(state["input"], breaks, None if state.initial else current)
+        new = segment_of(state["input"], breaks, current)
         return {"segment": new} if new != current else None

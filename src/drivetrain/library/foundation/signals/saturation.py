@@ -4,24 +4,25 @@ import casadi as ca
 
 from drivetrain.core import Param, SignalIn, SignalOut
 from drivetrain.library.foundation.signals._math import MathBlock, optional_unit, unit_parameter
+from drivetrain.library.foundation.signals._tables import segment_crossings, segment_of
 
-LINEAR, UPPER, LOWER = 0, 1, -1
-ON_LIMIT = 1e-9  # relative to the limit (absolute below 1): "on the limit"
+# the pieces, numbered as those of a table with the breakpoints (lower_limit, upper_limit)
+LOWER, LINEAR, UPPER = -1, 0, 1
 
 
 class Saturation(MathBlock):
     """out = min(max(in, lower_limit), upper_limit) (SI numbers); upper_limit > lower_limit.
 
-    Which of the three pieces holds (``mode``: linear, upper limit, lower limit) is decided at
-    events: the input reaching a limit is a zero crossing, and between two events the equation
+    Which of the three pieces holds (``mode``: lower limit, linear, upper limit) is decided at
+    events: the input crossing a limit is a zero crossing, and between two events the equation
     is that of one piece, so that its rate (d out/dt = d in/dt, or 0 when limited) never jumps
     inside a step.  A model that differentiates the output (a torque source on a spring: the
     spring's velocity is the torque's rate over the stiffness) gets its velocity jump at the
     event.
 
-    A limit is left again once the input is back inside it by 2e-9 of the limit (absolute for
-    limits below 1): the state re-initialised at the event may sit a round-off on either side
-    of the limit, and this hysteresis keeps it from switching straight back.
+    The crossings are watched 1e-9 of the limit (absolute for limits below 1) outside the
+    piece that holds: an input that starts on a limit, or that the re-initialisation at an
+    event leaves a round-off on either side of it, does not switch back and forth.
     """
 
     ports = (SignalIn("in"), SignalOut("out"))
@@ -45,31 +46,12 @@ class Saturation(MathBlock):
         b.equation(b.port("out").u - ca.if_else(mode == UPPER, upper,
                                                 ca.if_else(mode == LOWER, lower, u)))
         b.output("input", u, optional_unit(self.values["unit"]) or "1", log=False)
-        # on a limit, its crossing is watched a band inside it (the way back)
-        band_upper, band_lower = _band(upper), _band(lower)
-        b.zero_crossing(ca.if_else(mode == UPPER, u - (upper - 2 * band_upper), u - upper),
-                        "upper limit")
-        b.zero_crossing(ca.if_else(mode == LOWER, u - (lower + 2 * band_lower), u - lower),
-                        "lower limit")
+        below, above = segment_crossings(u, ca.vertcat(lower, upper), mode)
+        b.zero_crossing(below, "lower limit")
+        b.zero_crossing(above, "upper limit")
 
     def transition(self, state):
-        u, current = state["input"], int(state.mode("mode"))
-        upper, lower = self.values["upper_limit"], self.values["lower_limit"]
-        new = _piece(u, upper, lower, current)
+        current = int(state.mode("mode"))
+        limits = (self.values["lower_limit"], self.values["upper_limit"])
+        new = segment_of(state["input"], limits, current)
         return {"mode": new} if new != current else None
-
-
-def _band(limit):
-    """The width of "on the limit" (a number, or an expression of the limit's symbol)."""
-    return ON_LIMIT * ca.fmax(1.0, ca.fabs(limit))
-
-
-def _piece(u, upper, lower, current):
-    """The piece that holds for input u: a limit is reached within half its band and left
-    once the input is a band inside it (the zero crossings sit at the limit and, while on it,
-    two bands inside)."""
-    if u >= upper - _band(upper) / 2 or (current == UPPER and u > upper - _band(upper)):
-        return UPPER
-    if u <= lower + _band(lower) / 2 or (current == LOWER and u < lower + _band(lower)):
-        return LOWER
-    return LINEAR
