@@ -231,6 +231,51 @@ def test_a_linear_lookup_makes_the_spring_velocity_jump_at_each_breakpoint(setti
                                                           "variable" else 1e-3)
 
 
+def spring_driven_by(build_torque):
+    """source -> spring -> massless node -> damper -> inertia, the torque from the signal
+    block that ``build_torque(model)`` adds (its name: "torque")."""
+    m = dt.Model("kinked torque")
+    m.add("g", "MechanicalRotationalReference")
+    m.add("src", "IdealTorqueSource")
+    m.add("k", "RotationalSpring", spring_rate=K)
+    m.add("d", "RotationalDamper", damping_coefficient=D)
+    m.add("J", "Inertia", inertia=J)
+    build_torque(m)
+    m.connect("torque.out", "src.S")
+    m.connect("src.C", "g.W")
+    m.connect("src.R", "k.R")
+    m.connect("k.C", "d.R")
+    m.connect("d.C", "J.I")
+    return m
+
+
+def abs_of_a_ramp(m):
+    m.add("ramp", "Ramp", slope=40.0, initial_output=-4.0)
+    m.add("torque", "Abs")
+    m.connect("ramp.out", "torque.in")
+
+
+def expression_min(m):
+    m.add("torque", "Expression", expression="min(40*t, 10)")
+
+
+@pytest.mark.parametrize("settings", SOLVERS, ids=IDS)
+@pytest.mark.parametrize("source, kink, rates", [
+    (abs_of_a_ramp, 0.1, (-40.0, 40.0)),    # |40 t - 4|
+    (expression_min, 0.25, (40.0, 0.0)),    # min(40 t, 10)
+], ids=["Abs", "Expression min"])
+def test_kinks_of_abs_and_of_an_expression_are_events(settings, source, kink, rates):
+    result = spring_driven_by(source).simulate(stop_time=0.5, output_interval=1e-3, log="all",
+                                               **settings)
+    assert rows(result, "k.w", 0.0, kink - 1e-6)[1] == pytest.approx(rates[0] / K, rel=1e-9)
+    assert rows(result, "k.w", kink + 1e-6, 0.5)[1] == pytest.approx(rates[1] / K, rel=1e-9,
+                                                                       abs=1e-9)
+    if settings["solver"] == "variable":
+        assert result.stats["restarts"] == 2  # the start and the kink
+    assert result.energy_balance()["relative_closure"] < (1e-6 if settings["solver"] ==
+                                                          "variable" else 1e-3)
+
+
 # ---- C: a first-generation model, converted: a normalised pressure ramp on a clutch ------------
 FIRST_GENERATION = {
     "format_version": 1, "name": "clutch ramp",

@@ -478,7 +478,9 @@ def test_expression_block_in_a_model(solver):
     wave = 10 * np.sin(2 * np.pi * 5 * t)
     assert result["wave.out"] == pytest.approx(wave, abs=1e-7)
     assert result["drag.out"] == pytest.approx(-0.4 * np.abs(x) * x, abs=1e-9)
-    assert result["pick.out"] == pytest.approx(np.where(x > 0.5, x ** 2, -wave), abs=1e-7)
+    # the row at the crossing (x = 0.5 to round-off) holds the values after it
+    assert result["pick.out"] == pytest.approx(np.where(x > 0.5 - 1e-12, x ** 2, -wave),
+                                               abs=1e-7)
     if solver == "variable":
         k = int(np.flatnonzero(np.abs(result.time - 0.7515) < 1e-9)[-1])
         assert result["pick.out"][k] == pytest.approx(0.25, abs=1e-8)

@@ -306,17 +306,21 @@ def _apply(node, args, ca, compare):
     if name == "if":
         return ca.if_else(args[0], args[1], args[2])
     if name in ("min", "max"):
-        combine = ca.fmin if name == "min" else ca.fmax
+        # as comparisons, so that a block switches the argument that holds at events: the
+        # result's rate jumps where two arguments cross
+        keeps = "<=" if name == "min" else ">="
         result = args[0]
         for value in args[1:]:
-            result = combine(result, value)
+            result = ca.if_else(compare(keeps, result, value), result, value)
         return result
+    if name == "abs":  # a comparison too: its rate jumps where the argument crosses 0
+        return ca.if_else(compare(">=", args[0], 0.0), args[0], -args[0])
     if name == "atan2":
         return ca.atan2(args[0], args[1])
     if name == "sign":
         # written with two comparisons, so that a block switches them at events like any other
         return compare(">", args[0], 0.0) - compare("<", args[0], 0.0)
-    function = {"abs": ca.fabs, "sqrt": ca.sqrt, "exp": ca.exp, "log": ca.log,
+    function = {"sqrt": ca.sqrt, "exp": ca.exp, "log": ca.log,
                 "sin": ca.sin, "cos": ca.cos, "tan": ca.tan, "asin": ca.asin, "acos": ca.acos,
                 "atan": ca.atan, "tanh": ca.tanh}[name]
     return function(args[0])
@@ -352,8 +356,9 @@ def to_casadi(parsed, t, inputs, compare=None):
     """The CasADi SX expression of ``parsed`` with time ``t`` and ``inputs[k-1]`` for uk.
 
     ``compare(op, a, b)`` gives the value (1 or 0) of each comparison, sign(x) included (as
-    (x > 0) - (x < 0)), called in the order of ``comparisons(parsed)``; by default the
-    comparison itself."""
+    (x > 0) - (x < 0)), abs(x) (x >= 0) and min and max (one comparison per argument after
+    the first), called in the order of ``comparisons(parsed)``; by default the comparison
+    itself."""
     import casadi as ca
 
     compare = compare or _live
@@ -380,6 +385,10 @@ def comparisons(parsed):
             found.append(node[1])
         elif node[0] == "call" and node[1] == "sign":
             found.extend((">", "<"))
+        elif node[0] == "call" and node[1] == "abs":
+            found.append(">=")
+        elif node[0] == "call" and node[1] in ("min", "max"):
+            found.extend(("<=" if node[1] == "min" else ">=",) * (len(args) - 1))
 
     _postorder(parsed.tree, lambda node: None, combine)
     return found

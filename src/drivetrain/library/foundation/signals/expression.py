@@ -32,9 +32,10 @@ class Expression(VariableInputs, MathBlock):
     position.  ``inputs`` is the number of input ports (0, the default: the highest uN the
     formula uses).
 
-    Each comparison a < b (<=, >, >=, and those inside sign) is a discrete condition: a - b is
-    a zero-crossing function, the solver stops where it changes sign and the condition changes
-    there, so the output may jump.  Both branches of if are evaluated, so keep each of them
+    Each comparison a < b (<=, >, >=, and those inside sign, abs, min and max) is a discrete
+    condition: a - b is a zero-crossing function, the solver stops where it changes sign and
+    the condition changes there, so the output may jump, and the kinks of abs, min and max
+    (where their rate jumps) are events too.  Both branches of if are evaluated, so keep each of them
     defined (e.g. sqrt(abs(u1)) rather than sqrt(u1)).  A division by exactly 0 divides by 1
     instead (as in Divide: only the initial guess of the consistent-state search meets it in
     practice).
@@ -95,17 +96,21 @@ class Expression(VariableInputs, MathBlock):
         # exactly 0 the condition takes the value of the side being entered, the opposite of
         # the side a - b was on at the previous decision (so that the solver, restarted there,
         # goes on with the condition that holds after the crossing); with no such side yet
-        # (a - b has been 0 at every decision so far) the comparison itself decides.
+        # (a - b has been 0 at every decision so far) the comparison itself decides.  A side
+        # seen at this same event (the state re-initialised after a decision moved a - b to 0)
+        # is the side being entered: the condition stays.
         if state.initial or not hasattr(self, "_sides"):
             self._sides = {}
         changes = {}
         for k, op in enumerate(self._switches(), start=1):
             difference = state[f"switch{k}"]
             if difference != 0.0:
-                self._sides[k] = 1.0 if difference > 0 else -1.0
+                self._sides[k] = (1.0 if difference > 0 else -1.0, state.t)
                 holds = COMPARE[op](difference, 0.0)
+            elif k in self._sides and self._sides[k][1] == state.t:
+                holds = state.mode(f"condition{k}") == 1.0
             elif k in self._sides:
-                holds = COMPARE[op](-self._sides[k], 0.0)
+                holds = COMPARE[op](-self._sides[k][0], 0.0)
             else:
                 holds = COMPARE[op](0.0, 0.0)
             holds = 1.0 if holds else 0.0
