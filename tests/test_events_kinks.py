@@ -100,23 +100,28 @@ T0, SLOPE_B, LIMIT = 0.1, 40.0, 10.0  # ramp start s, N*m/s, saturation N*m
 T1 = T0 + LIMIT / SLOPE_B          # the torque reaches the limit: 0.35 s
 
 
-def torque_on_a_spring():
-    """source -> spring -> massless node -> damper -> inertia; torque = sat(ramp)."""
-    m = dt.Model("saturated ramp")
+def spring_driven_by(build_torque):
+    """source -> spring -> massless node -> damper -> inertia, the torque from the signal
+    blocks that ``build_torque(model)`` adds (it returns the signal output that drives)."""
+    m = dt.Model("kinked torque")
     m.add("g", "MechanicalRotationalReference")
     m.add("src", "IdealTorqueSource")
     m.add("k", "RotationalSpring", spring_rate=K)
     m.add("d", "RotationalDamper", damping_coefficient=D)
     m.add("J", "Inertia", inertia=J)
-    m.add("ramp", "Ramp", start_time=T0, slope=SLOPE_B, unit="N*m")
-    m.add("sat", "Saturation", upper_limit=LIMIT, lower_limit=-LIMIT)
-    m.connect("ramp.out", "sat.in")
-    m.connect("sat.out", "src.S")
+    m.connect(build_torque(m), "src.S")
     m.connect("src.C", "g.W")
     m.connect("src.R", "k.R")
     m.connect("k.C", "d.R")
     m.connect("d.C", "J.I")
     return m
+
+
+def saturated_ramp(m):
+    m.add("ramp", "Ramp", start_time=T0, slope=SLOPE_B, unit="N*m")
+    m.add("sat", "Saturation", upper_limit=LIMIT, lower_limit=-LIMIT)
+    m.connect("ramp.out", "sat.in")
+    return "sat.out"
 
 
 def torque_b(t):
@@ -125,8 +130,8 @@ def torque_b(t):
 
 @pytest.mark.parametrize("settings", SOLVERS, ids=IDS)
 def test_a_saturated_torque_ramp_makes_the_spring_velocity_jump_at_each_kink(settings):
-    result = torque_on_a_spring().simulate(stop_time=1.0, output_interval=1e-3, log="all",
-                                           **settings)
+    result = spring_driven_by(saturated_ramp).simulate(stop_time=1.0, output_interval=1e-3,
+                                                       log="all", **settings)
     # the spring holds the source's torque: k phi = T, so its velocity is w = T'/k: 0 before
     # the ramp, slope/k on it, 0 once saturated; it jumps by +-slope/k at the two kinks
     jump = SLOPE_B / K
@@ -166,25 +171,18 @@ def test_a_saturated_torque_ramp_makes_the_spring_velocity_jump_at_each_kink(set
 def test_a_saturation_leaves_its_limit_when_the_input_comes_back(settings):
     """The input rises through the upper limit and falls back: two events, the spring velocity
     jumping to 0 and back to the input's rate."""
-    m = dt.Model("triangle")
-    m.add("g", "MechanicalRotationalReference")
-    m.add("src", "IdealTorqueSource")
-    m.add("k", "RotationalSpring", spring_rate=K)
-    m.add("d", "RotationalDamper", damping_coefficient=D)
-    m.add("J", "Inertia", inertia=J)
-    m.add("up", "Ramp", start_time=0.0, slope=SLOPE_B, unit="N*m")
-    m.add("down", "Ramp", start_time=0.5, slope=-2 * SLOPE_B, unit="N*m")
-    m.add("sum", "Add")
-    m.add("sat", "Saturation", upper_limit=LIMIT, lower_limit=-LIMIT)
-    m.connect("up.out", "sum.in1")
-    m.connect("down.out", "sum.in2")
-    m.connect("sum.out", "sat.in")
-    m.connect("sat.out", "src.S")
-    m.connect("src.C", "g.W")
-    m.connect("src.R", "k.R")
-    m.connect("k.C", "d.R")
-    m.connect("d.C", "J.I")
-    result = m.simulate(stop_time=1.0, output_interval=1e-3, log="all", **settings)
+    def triangle(m):
+        m.add("up", "Ramp", start_time=0.0, slope=SLOPE_B, unit="N*m")
+        m.add("down", "Ramp", start_time=0.5, slope=-2 * SLOPE_B, unit="N*m")
+        m.add("sum", "Add")
+        m.add("sat", "Saturation", upper_limit=LIMIT, lower_limit=-LIMIT)
+        m.connect("up.out", "sum.in1")
+        m.connect("down.out", "sum.in2")
+        m.connect("sum.out", "sat.in")
+        return "sat.out"
+
+    result = spring_driven_by(triangle).simulate(stop_time=1.0, output_interval=1e-3,
+                                                 log="all", **settings)
     # input 40 t up to 0.5 s (20 N*m), then 40 - 40 t: at the limit from 0.25 s to 0.75 s
     changes = [(e.before, e.after) for e in result.events]
     assert changes == [("linear", "upper limit"), ("upper limit", "linear")]
@@ -200,22 +198,15 @@ def test_a_linear_lookup_makes_the_spring_velocity_jump_at_each_breakpoint(setti
     """torque = f(ramp), f linear through (0, 0), (0.2, 8), (0.6, 4), held beyond: its rate is
     40, -10, then 0 N*m/s; the spring's velocity T'/k jumps where the input crosses a
     breakpoint (a state event: the block does not know when its input gets there)."""
-    m = dt.Model("lookup")
-    m.add("g", "MechanicalRotationalReference")
-    m.add("src", "IdealTorqueSource")
-    m.add("k", "RotationalSpring", spring_rate=K)
-    m.add("d", "RotationalDamper", damping_coefficient=D)
-    m.add("J", "Inertia", inertia=J)
-    m.add("u", "Ramp", slope=1.0)
-    m.add("f", "Lookup1D", breakpoints=[0.0, 0.2, 0.6], table=[0.0, 8.0, 4.0],
-          extrapolation="from_last_point")
-    m.connect("u.out", "f.in")
-    m.connect("f.out", "src.S")
-    m.connect("src.C", "g.W")
-    m.connect("src.R", "k.R")
-    m.connect("k.C", "d.R")
-    m.connect("d.C", "J.I")
-    result = m.simulate(stop_time=1.0, output_interval=1e-3, log="all", **settings)
+    def lookup_of_a_ramp(m):
+        m.add("u", "Ramp", slope=1.0)
+        m.add("f", "Lookup1D", breakpoints=[0.0, 0.2, 0.6], table=[0.0, 8.0, 4.0],
+              extrapolation="from_last_point")
+        m.connect("u.out", "f.in")
+        return "f.out"
+
+    result = spring_driven_by(lookup_of_a_ramp).simulate(stop_time=1.0, output_interval=1e-3,
+                                                         log="all", **settings)
     assert rows(result, "k.w", 0.0, 0.2 - 1e-6)[1] == pytest.approx(40 / K, rel=1e-9)
     assert rows(result, "k.w", 0.2 + 1e-6, 0.6 - 1e-6)[1] == pytest.approx(-10 / K, rel=1e-9)
     assert rows(result, "k.w", 0.6 + 1e-6, 1.0)[1] == pytest.approx(0.0, abs=1e-9)
@@ -231,32 +222,16 @@ def test_a_linear_lookup_makes_the_spring_velocity_jump_at_each_breakpoint(setti
                                                           "variable" else 1e-3)
 
 
-def spring_driven_by(build_torque):
-    """source -> spring -> massless node -> damper -> inertia, the torque from the signal
-    block that ``build_torque(model)`` adds (its name: "torque")."""
-    m = dt.Model("kinked torque")
-    m.add("g", "MechanicalRotationalReference")
-    m.add("src", "IdealTorqueSource")
-    m.add("k", "RotationalSpring", spring_rate=K)
-    m.add("d", "RotationalDamper", damping_coefficient=D)
-    m.add("J", "Inertia", inertia=J)
-    build_torque(m)
-    m.connect("torque.out", "src.S")
-    m.connect("src.C", "g.W")
-    m.connect("src.R", "k.R")
-    m.connect("k.C", "d.R")
-    m.connect("d.C", "J.I")
-    return m
-
-
 def abs_of_a_ramp(m):
     m.add("ramp", "Ramp", slope=40.0, initial_output=-4.0)
     m.add("torque", "Abs")
     m.connect("ramp.out", "torque.in")
+    return "torque.out"
 
 
 def expression_min(m):
     m.add("torque", "Expression", expression="min(40*t, 10)")
+    return "torque.out"
 
 
 @pytest.mark.parametrize("settings", SOLVERS, ids=IDS)
