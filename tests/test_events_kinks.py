@@ -277,11 +277,9 @@ FIRST_GENERATION = {
 
 @pytest.mark.parametrize("settings", SOLVERS, ids=IDS)
 def test_a_converted_first_generation_clutch_ramp_runs_on_both_solvers(tmp_path, settings):
-    converted, warnings = update.convert_model(FIRST_GENERATION, "ramp.yaml")
-    assert warnings == []
-    path = pathlib.Path(tmp_path) / "ramp_v2.yaml"
-    path.write_text(yaml.safe_dump(converted, sort_keys=False), encoding="utf-8")
-    result = dt.load(path).simulate(output_interval=1e-3, log="all", **settings)
+    assert update.convert_model(FIRST_GENERATION, "ramp.yaml")[1] == []  # no warnings
+    result = converted_first_generation_model(tmp_path).simulate(output_interval=1e-3,
+                                                                 log="all", **settings)
     # slipping all along: tau = N mu r Fmax (u - 0.01) = 120 (5 (t - 0.2) - 0.01) = 600 s,
     # s = t - 0.202; the massless node passes it on: the load gains 300 s^2 / 2 kg*m^2, the
     # flywheel (50 N*m on 0.2 kg*m^2) loses 300 s^2 / 0.2 kg*m^2
@@ -302,3 +300,21 @@ def test_a_converted_first_generation_clutch_ramp_runs_on_both_solvers(tmp_path,
     assert [e.cause for e in result.events] == ["start", "start"]
     assert result.energy_balance()["relative_closure"] < (1e-6 if settings["solver"] ==
                                                           "variable" else 2e-3)
+
+
+def converted_first_generation_model(folder):
+    converted, _ = update.convert_model(FIRST_GENERATION, "ramp.yaml")
+    path = pathlib.Path(folder) / "ramp_v2.yaml"
+    path.write_text(yaml.safe_dump(converted, sort_keys=False), encoding="utf-8")
+    return dt.load(path)
+
+
+@pytest.mark.parametrize("repro", ["A", "B", "C"])
+def test_the_repros_close_their_energy_balance_at_a_tight_tolerance(tmp_path, repro):
+    """The re-initialisation at a kink is exact, so tightening the tolerance tightens the
+    balance (rtol 1e-10: the balance closes to 1e-8)."""
+    model, stop = {"A": (clutch_on_a_damper, 1.5),
+                   "B": (lambda: spring_driven_by(saturated_ramp), 1.0),
+                   "C": (lambda: converted_first_generation_model(tmp_path), 0.5)}[repro]
+    result = model().simulate(stop_time=stop, relative_tolerance=1e-10)
+    assert result.energy_balance()["relative_closure"] < 1e-8

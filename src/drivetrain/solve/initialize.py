@@ -151,10 +151,12 @@ def rates_after(runtime, t, y, yp):
     (y, y') predicts with them.  After an input's kink (a ramp starting, a limit reached) they
     jump, and a restart that keeps the old ones fails its first error tests at any step size.
     Differentiating F = 0 along the solution, F_t + F_x x' + F_z z' + F_x' x'' = 0, gives z'
-    and x'' from the matrix (F_z, F_x'); F_t + F_x x' is a one-sided difference forward in
-    time, so that it is the slope after the kink.  A differential unknown whose rate no
-    equation of the current modes contains (a clutch's sliding side, which only a lock
-    differentiates) is an algebraic one here.  A singular matrix leaves y' as it is."""
+    and x'' from the matrix (F_z, F_x'); F_x x' from the Jacobian, F_t a one-sided difference
+    forward in time (so that it is the slope after the kink) over a step that is exact in
+    floating point (so that a ramp's slope comes out to the last digits).  A differential
+    unknown whose rate no equation of the current modes contains (a clutch's sliding side,
+    which only a lock differentiates) is an algebraic one here.  A singular matrix leaves y'
+    as it is."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla
 
@@ -170,9 +172,10 @@ def rates_after(runtime, t, y, yp):
         solve = spla.splu(matrix).solve
     except RuntimeError:
         return yp
-    delta = RATE_STEP * (1.0 + abs(t))
-    ahead = np.where(rated, y + delta * yp, y)
-    change = (runtime.residual(t + delta, ahead, yp) - runtime.residual(t, y, yp)) / delta
+    delta = (t + RATE_STEP * (1.0 + abs(t))) - t
+    change = (runtime.residual(t + delta, y, yp) - runtime.residual(t, y, yp)) / delta
+    on_rated = rated[c.jac_cols]
+    np.add.at(change, c.jac_rows[on_rated], j0[on_rated] * yp[c.jac_cols[on_rated]])
     solution = solve(-change)
     if not np.all(np.isfinite(solution)):
         return yp

@@ -35,8 +35,8 @@ class Expression(VariableInputs, MathBlock):
     Each comparison a < b (<=, >, >=, and those inside sign, abs, min and max) is a discrete
     condition: a - b is a zero-crossing function, the solver stops where it changes sign and
     the condition changes there, so the output may jump, and the kinks of abs, min and max
-    (where their rate jumps) are events too.  Both branches of if are evaluated, so keep each of them
-    defined (e.g. sqrt(abs(u1)) rather than sqrt(u1)).  A division by exactly 0 divides by 1
+    (where their rate jumps) are events too.  Both branches of if are evaluated, so keep each
+    of them defined (e.g. sqrt(abs(u1)) rather than sqrt(u1)).  A division by exactly 0 divides by 1
     instead (as in Divide: only the initial guess of the consistent-state search meets it in
     practice).
     """
