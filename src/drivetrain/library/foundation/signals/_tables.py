@@ -1,6 +1,7 @@
 """Tables shared by TimeTable and Lookup1D: interpolation coefficients (computed from parameter
 values, so that changing a table value does not recompile), the CasADi lookup as a chain of
-``if_else`` over the segments, and reading a two-column CSV file.
+``if_else`` over the segments (chosen by the input, or by a mode that events decide, with the
+zero crossings and the decision rule for that mode), and reading a two-column CSV file.
 
 Every segment i (between breakpoints x[i] and x[i+1]) is the polynomial
 
@@ -103,10 +104,11 @@ def as_tuple(array):
 
 
 # ---- CasADi lookups -------------------------------------------------------------------------
-def segment_chain(x, breaks, coefficients):
+def segment_chain(x, breaks, coefficients, segment=None):
     """The polynomial of the segment that contains x (the first segment below the table, the
-    last above it).  ``breaks`` is the vector symbol of the n breakpoints, ``coefficients`` the
-    vector symbols c0, c1, ... of the n - 1 segments."""
+    last above it), or with ``segment`` (an expression: a segment's index) that segment's.
+    ``breaks`` is the vector symbol of the n breakpoints, ``coefficients`` the vector symbols
+    c0, c1, ... of the n - 1 segments."""
     segments = coefficients[0].shape[0]
 
     def polynomial(i):
@@ -118,7 +120,8 @@ def segment_chain(x, breaks, coefficients):
 
     result = polynomial(segments - 1)
     for i in range(segments - 2, -1, -1):
-        result = ca.if_else(x < breaks[i + 1], polynomial(i), result)
+        holds = x < breaks[i + 1] if segment is None else segment == i
+        result = ca.if_else(holds, polynomial(i), result)
     return result
 
 
@@ -199,13 +202,53 @@ def table_parameters(x, y, interpolation, extrapolation, prefix=""):
     return {prefix + key: value for key, value in derived.items()}
 
 
-def table_value(u, derived, interpolation, prefix=""):
+def table_value(u, derived, interpolation, prefix="", segment=None):
     """The table of ``table_parameters`` at ``u``; ``derived(name)`` gives a derived symbol
-    (``Builder.derived``).  Outside the breakpoints: the end value plus the end slope."""
+    (``Builder.derived``).  Outside the breakpoints: the end value plus the end slope.
+
+    The piece is the one that contains u, or with ``segment`` (an expression) the one it names:
+    -1 below the table, i between breakpoints i and i + 1, n - 1 above (``segment_of``)."""
     x = derived(prefix + "x")
     n = x.shape[0]
     count = 2 if interpolation == "linear" else 4
-    inside = segment_chain(u, x, [derived(f"{prefix}c{k}") for k in range(count)])
+    inside = segment_chain(u, x, [derived(f"{prefix}c{k}") for k in range(count)], segment)
     below = derived(prefix + "y_first") + derived(prefix + "slope_first") * (u - x[0])
     above = derived(prefix + "y_last") + derived(prefix + "slope_last") * (u - x[n - 1])
-    return ca.if_else(u < x[0], below, ca.if_else(u > x[n - 1], above, inside))
+    is_below, is_above = (u < x[0], u > x[n - 1]) if segment is None else \
+        (segment == -1, segment == n - 1)
+    return ca.if_else(is_below, below, ca.if_else(is_above, above, inside))
+
+
+ON_BREAKPOINT = 1e-9  # relative to a breakpoint (absolute below 1): "on the breakpoint"
+
+
+def _band(breakpoint):
+    return ON_BREAKPOINT * ca.fmax(1.0, ca.fabs(breakpoint))
+
+
+def segment_crossings(u, breaks, segment):
+    """Zero-crossing functions (below, above) of the piece ``segment`` (as in ``table_value``):
+    u leaving it through its lower or its upper breakpoint, each watched a band outside it so
+    that a piece just entered does not start on a crossing.  The open ends of the pieces
+    outside the table are never crossed."""
+    n = breaks.shape[0]
+    lower, upper = breaks[n - 1], breaks[0]  # the ends of the pieces above and below the table
+    for i in range(n - 1):
+        lower = ca.if_else(segment == i, breaks[i], lower)
+        upper = ca.if_else(segment == i, breaks[i + 1], upper)
+    below = ca.if_else(segment == -1, 1.0, u - (lower - _band(lower)))
+    above = ca.if_else(segment == n - 1, -1.0, u - (upper + _band(upper)))
+    return below, above
+
+
+def segment_of(u, breaks, current):
+    """The piece of a table (-1 below, i between breakpoints i and i + 1, n - 1 above) that
+    holds for the number u at an event, the piece ``current`` before it.  That piece is kept
+    while u is within half a band of it (its crossings sit a band outside, so u is then not at
+    one of them, and a value on a breakpoint stays where it was); else the piece u is in."""
+    n = len(breaks)
+    low = breaks[current] - _band(breaks[current]) / 2 if current >= 0 else -math.inf
+    high = breaks[current + 1] + _band(breaks[current + 1]) / 2 if current + 1 < n else math.inf
+    if low < u < high:
+        return current
+    return int(np.searchsorted(breaks, u, side="right")) - 1
