@@ -150,18 +150,34 @@ class Runtime:
     def project(self, t, y, yp, keep_required=False):
         """The consistent state nearest (mass-weighted) to y after a mode change; with
         ``keep_required`` (at the start) the required initial values hold exactly."""
-        j0 = self.jacobian(t, y, yp, 0.0)
-        j1 = self.jacobian(t, y, yp, 1.0) - j0
         diff = np.flatnonzero(self.compiled.differential)
-        mass = np.zeros(self.n)
-        np.maximum.at(mass, self.compiled.jac_cols, np.abs(j1))
-        weight = mass[diff]
+        weight = self._masses(t, y, yp)[diff]
         floor = 1e-9 * (weight.max() if weight.size and weight.max() > 0 else 1.0)
         weight = np.maximum(weight, floor)
         hard = [k for k, must in enumerate(self.musts) if must] if keep_required else []
         reference = np.array(y)
         return self._solve_keeping(t, y, yp, hard, lambda kept: Problem(
             kept, [], reference=reference, reference_weight=weight))
+
+    def _masses(self, t, y, yp):
+        """The mass of each unknown: the largest |dF/dy'| in its column over the equations of
+        motion (an inertia's J, a mass's m; 1 for a position).
+
+        A switched lock holds as d(w_B - w_F)/dt = 0, so its row weighs every velocity it ties by
+        1; counting it would weigh a 0.5 kg*m^2 inertia as 1, and the projection onto the lock
+        would then not conserve momentum (it made energy).  Such constraint rows count only for
+        an unknown that no equation of motion weighs."""
+        c = self.compiled
+        j0 = self.jacobian(t, y, yp, 0.0)
+        j1 = np.abs(self.jacobian(t, y, yp, 1.0) - j0)
+        constraint_rows = np.array([label.startswith("constraint ")
+                                    for _, label in c.equation_labels], dtype=bool)
+        of_motion = ~constraint_rows[c.jac_rows]
+        mass = np.zeros(self.n)
+        np.maximum.at(mass, c.jac_cols[of_motion], j1[of_motion])
+        any_row = np.zeros(self.n)
+        np.maximum.at(any_row, c.jac_cols, j1)
+        return np.where(mass > 0.0, mass, any_row)
 
     def _solve_keeping(self, t, y, yp, hard, problem_for):
         """solve_consistent with the required values ``hard``; required values implied by the
@@ -271,11 +287,11 @@ class Runtime:
         if not self.deciders:
             return y, yp
         history = []
-        stored_before = None
+        before_projection = None
         for _ in range(MAX_MODE_ITERATIONS):
             observed = self.observe(t, y, yp)
-            if stored_before is not None:
-                self._book_projection_loss(y, stored_before, observed)
+            if before_projection is not None:
+                self._book_projection_loss(t, y, before_projection, observed)
             changes = []
             for path, component in self.deciders:
                 new = component.transition(ModeState(self, path, t, observed, initial))
@@ -291,25 +307,37 @@ class Runtime:
                 history.append(path)
             self.share_redundant_locks(t, y, yp, before)
             self._record_changes(t, before)
-            if not initial:  # the stored energy as the new modes count it
-                stored_before = self.observe(t, y, yp)[self.compiled.energy_columns[0]]
+            if not initial:
+                before_projection = (y.copy(), yp.copy())
             y, yp = self.project(t, y, yp, keep_required=initial)
         blocks = sorted(set(history))
         raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
                            f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
                            recorder)
 
-    def _book_projection_loss(self, y, stored_before, observed):
-        """Book the stored energy that a projection after a mode change removed as dissipated
-        (both counted with the new modes: a stored energy that the mode change itself redefines,
-        a hard stop's contact spring, is not a loss).
+    def _book_projection_loss(self, t, y, before_projection, observed):
+        """Book the energy of the jump that a projection after a mode change made (y the state
+        after it, ``observed`` its observed quantities; both stored energies counted with the
+        new modes: a stored energy that the mode change itself redefines, a hard stop's contact
+        spring, is not a loss).
 
-        A clutch locks with its slip inside the velocity band, not exactly at zero; the
-        momentum-conserving projection onto the lock removes 1/2 J_eff w^2, the energy that the
-        friction turns into heat in the last instant of the slip."""
-        loss = stored_before - observed[self.compiled.energy_columns[0]]
-        if loss > 0.0:
-            y[self.compiled.accumulators[1]] += loss
+        A clutch locks with its slip inside the velocity band, not exactly at zero, and the
+        projection onto the lock is an impulse.  An impulse that changes the velocities by dv
+        dissipates 1/2 dv^T M dv (Carnot's theorem for a plastic impact; M the inertias and
+        masses): with E the stored energy and y0 the state before, that is
+        (E(y) - 2 E(y0) + E(2 y0 - y)) / 2, exact for E quadratic in the velocities.  The energy
+        that the jump adds to the store and to the heat, E(y) - E(y0) + loss, is the work of
+        the impulse on the sources that hold a velocity (zero when no velocity source is in the
+        impulse's path)."""
+        y0, yp0 = before_projection
+        column = self.compiled.energy_columns[0]
+        stored_before = self.observe(t, y0, yp0)[column]
+        stored_after = observed[column]
+        mirrored = self.observe(t, 2.0 * y0 - y, yp0)[column]
+        loss = max(0.0, 0.5 * (stored_after - 2.0 * stored_before + mirrored))
+        supplied, dissipated = self.compiled.accumulators
+        y[dissipated] += loss
+        y[supplied] += stored_after - stored_before + loss
 
     def _record_changes(self, t, before):
         from ..events import Event, cause_of
