@@ -30,6 +30,8 @@ fixed by the structure but not at that state.
 
 import dataclasses
 
+import numpy as np
+
 from ..errors import StructureError
 
 
@@ -291,14 +293,55 @@ class _NumericIncidence(_Incidence):
             base = name
             while base.startswith("der(") and base.endswith(")"):  # a dummy derivative
                 base = base[len("der("):-1]
-            self.unknowns.append(nodes.get(name) or (name, _owner(base), None))
+            self.unknowns.append(nodes.get(name) or (unknown_description(name), _owner(base),
+                                                     None))
         matrix = matrix.tocsr()
         matrix.eliminate_zeros()
         for r, (path, label) in enumerate(compiled.equation_labels):
             columns = matrix.indices[matrix.indptr[r]:matrix.indptr[r + 1]].tolist()
             block = None if path in ("node", "energy") else path
-            self._equation(columns, block, label if path == "node" else
-                           f"{path} ({label or 'equation'})")
+            self._equation(columns, block, equation_description(compiled, r))
+
+
+# ---- names a user knows -------------------------------------------------------------------
+_ENERGY_UNKNOWNS = {"~energy.supplied": "the energy supplied by the sources",
+                    "~energy.dissipated": "the energy dissipated by the blocks"}
+_ENERGY_EQUATIONS = {"supplied": "the sum of the power the sources supply",
+                     "dissipated": "the sum of the power the blocks dissipate"}
+
+
+def energy_rows(compiled):
+    """The rows of the energy bookkeeping (the accumulators' equations): they follow from the
+    model's other equations and are never a cause of a failure."""
+    accumulators = np.isin(compiled.jac_cols, list(compiled.accumulators))
+    return set(int(r) for r in compiled.jac_rows[accumulators])
+
+
+def energy_fixings(compiled):
+    """The initial values of the energy bookkeeping (both accumulators start at zero)."""
+    accumulators = np.isin(compiled.fix_cols, list(compiled.accumulators))
+    return set(int(r) for r in compiled.fix_rows[accumulators])
+
+
+def equation_description(compiled, row):
+    """Equation ``row`` of the compiled system as a user knows it: a node's balance, an equation
+    of a block (with its label), or the energy bookkeeping."""
+    path, label = compiled.equation_labels[row]
+    if row in energy_rows(compiled):
+        return _ENERGY_EQUATIONS.get(label, "the energy bookkeeping")
+    if path == "node":
+        return label
+    return f"{path} ({label or 'equation'})"
+
+
+def unknown_description(name):
+    """An unknown of the compiled system by a name the user knows: ``der(x)`` (an acceleration
+    that the index reduction made an unknown) is the rate of change of x."""
+    if name in _ENERGY_UNKNOWNS:
+        return _ENERGY_UNKNOWNS[name]
+    if name.startswith("der(") and name.endswith(")"):
+        return f"the rate of change of {unknown_description(name[len('der('):-1])}"
+    return name.lstrip("~")
 
 
 # ---- Dulmage-Mendelsohn ---------------------------------------------------------------------

@@ -13,6 +13,7 @@ error names the ones in conflict.
 
 import numpy as np
 
+from ..compile.diagnostics import energy_fixings, energy_rows, equation_description
 from ..errors import InitializationError
 
 DENSE_LIMIT = 600
@@ -132,9 +133,11 @@ def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations
     F = runtime.residual(t, y, yp)
     if np.all(np.isfinite(F)) and np.max(np.abs(F)) <= 1e-7 * (1 + np.max(np.abs(y))):
         return y, yp
+    # the energy bookkeeping follows from the other equations: never the cause
+    F[list(energy_rows(c))] = 0.0
     worst = np.argsort(-np.abs(np.nan_to_num(F, nan=np.inf)))[:3]
-    labels = [f"{c.equation_labels[i][0]} ({c.equation_labels[i][1] or 'equation'}): "
-              f"residual {F[i]:.3g}" for i in worst if not np.isclose(F[i], 0.0)]
+    labels = [f"{equation_description(c, i)}: residual {F[i]:.3g}"
+              for i in worst if not np.isclose(F[i], 0.0)]
     raise InitializationError(
         f"no consistent state found at t = {t:g} s; the equations that cannot be met: "
         + "; ".join(labels or ["(the iteration did not converge)"]))
@@ -411,7 +414,8 @@ def constraint_rows(runtime, t, y, yp):
 
 def conflict(runtime, k, kept):
     c = runtime.compiled
-    others = [_initial_label(c.initials[j]) for j in kept]
+    bookkeeping = energy_fixings(c)
+    others = [_initial_label(c.initials[j]) for j in kept if j not in bookkeeping]
     with_text = f" together with {', '.join(others)}" if others else ""
     return InitializationError(
         f"initial values conflict: {_initial_label(c.initials[k])} (set explicitly, so it must "
