@@ -164,6 +164,36 @@ def test_fixed_step_rows_stay_on_the_grid_after_events():
     assert off_grid == []
 
 
+
+def test_a_lock_conserves_momentum_and_books_the_impact_heat(monkeypatch):
+    """Issue 10, item 8: sdl_simple_clutch locks with its slip at the velocity band (1e-3
+    rad/s).  The projection onto the lock is a plastic impact: J_e w_e + J_l w_l is kept, the
+    heat is 1/2 J_e J_l / (J_e + J_l) slip^2, and a torque source does no impulsive work."""
+    jumps = []
+    book = Runtime._book_projection_loss
+
+    def spy(runtime, t, y, before_projection, observed):
+        accumulators = list(runtime.compiled.accumulators)
+        booked_before = y[accumulators].copy()
+        book(runtime, t, y, before_projection, observed)
+        jumps.append((runtime, before_projection[0], y.copy(), y[accumulators] - booked_before))
+
+    monkeypatch.setattr(Runtime, "_book_projection_loss", spy)
+    result, _ = _run("sdl_simple_clutch")
+    (runtime, before, after, (supplied, dissipated)), = jumps
+    names = runtime.compiled.slot_names
+    engine, load = names.index("engine.w"), names.index("load.w")
+    j_engine, j_load = 0.5, 2.0
+    slip = before[engine] - before[load]
+    assert abs(slip) == pytest.approx(1e-3, rel=1e-6)
+    assert after[engine] == pytest.approx(after[load], abs=1e-12)
+    momentum = j_engine * before[engine] + j_load * before[load]
+    assert j_engine * after[engine] + j_load * after[load] == pytest.approx(momentum, rel=1e-12)
+    assert dissipated == pytest.approx(0.5 * j_engine * j_load / (j_engine + j_load) * slip ** 2,
+                                       rel=1e-6)
+    assert abs(supplied) < 1e-9
+    assert result.energy_balance()["relative_closure"] < 1e-9
+
 # ---- error messages name what the user wrote ------------------------------------------------
 def _message(exception_info):
     text = str(exception_info.value)
