@@ -283,6 +283,12 @@ def _initial_label(initial):
     return f"{path}.{parameter}" if parameter else label
 
 
+def _initial_labels(compiled, indices):
+    """The labels of the initial values ``indices``, the energy bookkeeping's left out."""
+    bookkeeping = energy_fixings(compiled)
+    return [_initial_label(compiled.initials[k]) for k in indices if k not in bookkeeping]
+
+
 def constraint_matrix(runtime, t, y, yp):
     """Dense dF/d(y, y'_differential) at a point."""
     return constraint_rows(runtime, t, y, yp).toarray()
@@ -309,7 +315,8 @@ def independent_musts(runtime, t, y, yp, musts):
     if independent is None:
         raise InitializationError(
             f"at t = {t:g} s the equations are singular even before initial values are applied "
-            "(a redundant constraint or a locked set that fixes the same motion twice)")
+            "(a redundant constraint or a locked set that fixes the same motion twice"
+            f"{_active_locks(runtime, t, y, yp, ': ')})")
     return ([int(k) for k, keep in zip(musts, independent) if keep],
             [int(k) for k, keep in zip(musts, independent) if not keep])
 
@@ -414,8 +421,7 @@ def constraint_rows(runtime, t, y, yp):
 
 def conflict(runtime, k, kept):
     c = runtime.compiled
-    bookkeeping = energy_fixings(c)
-    others = [_initial_label(c.initials[j]) for j in kept if j not in bookkeeping]
+    others = _initial_labels(c, kept)
     with_text = f" together with {', '.join(others)}" if others else ""
     return InitializationError(
         f"initial values conflict: {_initial_label(c.initials[k])} (set explicitly, so it must "
@@ -428,9 +434,21 @@ def _diagnose(runtime, t, y, yp, problem):
     kept, dropped = independent_musts(runtime, t, y, yp, problem.hard_fix)
     if dropped:
         return RedundantMusts(kept, dropped)
+    required = _initial_labels(runtime.compiled, problem.hard_fix)
+    values = f" ({', '.join(required)})" if required else ""
     return InitializationError(
-        f"no consistent state at t = {t:g} s: the switched constraints active now cannot all "
-        "hold together with the required initial values")
+        f"no consistent state at t = {t:g} s: the locks and contacts holding now"
+        f"{_active_locks(runtime, t, y, yp, ' (', ')')} cannot all hold together with the "
+        f"required initial values{values}")
+
+
+def _active_locks(runtime, t, y, yp, before="", after=""):
+    """The switched constraints that hold at this state, by block and name ("clutch lock"),
+    between ``before`` and ``after``; "" when none holds."""
+    active = runtime.switched_active(t, y, yp) > 0.5
+    names = [f"{path} {name}" for (path, name), on in zip(runtime.compiled.switched, active)
+             if on]
+    return f"{before}{', '.join(names)}{after}" if names else ""
 
 
 class RedundantMusts(InitializationError):
