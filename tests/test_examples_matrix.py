@@ -42,21 +42,22 @@ OPEN_AT_OWN = {  # measured closure at the example's own settings
     "Oscillator": ACCURACY + " (5.3e-5: undamped mass driven at resonance, BDF damping)",
     "sdl_custom_planetary_gear": ACCURACY + " (1.04e-6)",
     "sdl_dual_clutch": ACCURACY + " (2.5e-6)",
-    "sdl_stepping_mechanism": "4.6e-6; does not converge with the tolerance (simultaneous "
-                              "lock/unlock of drive and hold)",
+    "sdl_stepping_mechanism": ACCURACY + " (4.6e-6)",
     "sdl_stepping_mechanism_with_detents": ACCURACY + " (1.8e-6)",
     "sdl_vehicle": ACCURACY + " (1.2e-6)",
     "vehicle_ftp75": ACCURACY + " (rtol 1e-5: 9.7e-6)",
 }
-BREAKPOINT = "max_num_steps after the TimeTable breakpoint at 2.5 s (kinks branch)"
+RESOLUTION = ("max_num_steps at {}: an input rising from zero there is known only to the "
+              "time's resolution (rate * 1e-17 s), above atol 1e-12 (Runtime."
+              "algebraic_tolerances, the lead's)")
 OPEN_TIGHT = {  # rtol 1e-10
-    "sdl_clutch_engage": "max_num_steps at the pressure kink at 0.2 s (kinks branch)",
-    "sdl_dual_clutch": BREAKPOINT,
-    "sdl_simple_transmission": "max_num_steps at 0.1 s, the first TimeTable breakpoint "
-                               "(kinks branch)",
+    "sdl_clutch_engage": RESOLUTION.format("the pressure kink at 0.2 s"),
+    "sdl_dual_clutch": RESOLUTION.format("the TimeTable breakpoint at 2.5 s"),
+    "sdl_simple_transmission": RESOLUTION.format("the TimeTable breakpoint at 0.1 s"),
+    "sdl_vehicle": RESOLUTION.format("the TimeTable breakpoint at 4 s"),
     "sdl_manual_transmission": "no consistent state at 0.7 s (sync branch)",
-    "sdl_vehicle": "max_num_steps at 4 s (a time event)",
-    "sdl_stepping_mechanism": "closure 8.3e-7 (see own settings)",
+    "sdl_stepping_mechanism": "closure 8.3e-7: the algebraic unknowns' gain-scaled tolerances "
+                              "(Runtime.algebraic_tolerances); with the plain ones 9.0e-10",
 }
 OPEN_RTOL_1E8 = {"sdl_manual_transmission": "sync branch: mode iteration at 0.65 s does not "
                                             "settle (sync.cone_stop)"}
