@@ -166,10 +166,9 @@ def test_fixed_step_rows_stay_on_the_grid_after_events():
 
 
 
-def test_a_lock_conserves_momentum_and_books_the_impact_heat(monkeypatch):
-    """Issue 10, item 8: sdl_simple_clutch locks with its slip at the velocity band (1e-3
-    rad/s).  The projection onto the lock is a plastic impact: J_e w_e + J_l w_l is kept, the
-    heat is 1/2 J_e J_l / (J_e + J_l) slip^2, and a torque source does no impulsive work."""
+def _lock_jumps(monkeypatch, name):
+    """Run example ``name``, recording at each projection that books energy the state before
+    and after it and the (supplied, dissipated) energy booked."""
     jumps = []
     book = Runtime._book_projection_loss
 
@@ -177,13 +176,21 @@ def test_a_lock_conserves_momentum_and_books_the_impact_heat(monkeypatch):
         accumulators = list(runtime.compiled.accumulators)
         booked_before = y[accumulators].copy()
         book(runtime, t, y, before_projection, observed)
-        jumps.append((runtime, before_projection[0], y.copy(), y[accumulators] - booked_before))
+        slot = runtime.compiled.slot_names.index
+        jumps.append((slot, before_projection[0], y.copy(), y[accumulators] - booked_before))
 
     monkeypatch.setattr(Runtime, "_book_projection_loss", spy)
-    result, _ = _run("sdl_simple_clutch")
-    (runtime, before, after, (supplied, dissipated)), = jumps
-    names = runtime.compiled.slot_names
-    engine, load = names.index("engine.w"), names.index("load.w")
+    result, _ = _run(name)
+    return result, jumps
+
+
+def test_a_lock_conserves_momentum_and_books_the_impact_heat(monkeypatch):
+    """Issue 10, item 8: sdl_simple_clutch locks with its slip at the velocity band (1e-3
+    rad/s).  The projection onto the lock is a plastic impact: J_e w_e + J_l w_l is kept, the
+    heat is 1/2 J_e J_l / (J_e + J_l) slip^2, and a torque source does no impulsive work."""
+    result, jumps = _lock_jumps(monkeypatch, "sdl_simple_clutch")
+    (slot, before, after, (supplied, dissipated)), = jumps
+    engine, load = slot("engine.w"), slot("load.w")
     j_engine, j_load = 0.5, 2.0
     slip = before[engine] - before[load]
     assert abs(slip) == pytest.approx(1e-3, rel=1e-6)
@@ -194,6 +201,21 @@ def test_a_lock_conserves_momentum_and_books_the_impact_heat(monkeypatch):
                                        rel=1e-6)
     assert abs(supplied) < 1e-9
     assert result.energy_balance()["relative_closure"] < 1e-9
+
+
+def test_a_lock_onto_a_velocity_source_books_the_source_work(monkeypatch):
+    """sdl_simple_transmission: clutch 1 locks the 2 kg*m^2 load onto gear 1, whose speed the
+    motor (a velocity source, 1500 rpm / 3) holds.  The load's speed jumps by its slip dw: the
+    heat is 1/2 J dw^2 and the motor does the work J dw * w_gear on the impact."""
+    result, jumps = _lock_jumps(monkeypatch, "sdl_simple_transmission")
+    j_load, w_gear = 2.0, 1500 * np.pi / 30 / 3
+    slot, before, after, (supplied, dissipated) = jumps[0]
+    jump = after[slot("load.w")] - before[slot("load.w")]
+    assert after[slot("load.w")] == pytest.approx(w_gear, rel=1e-12)
+    assert abs(jump) == pytest.approx(1e-3, rel=1e-6)
+    assert dissipated == pytest.approx(0.5 * j_load * jump ** 2, rel=1e-6)
+    assert supplied == pytest.approx(j_load * jump * w_gear, rel=1e-6)
+
 
 # ---- error messages name what the user wrote ------------------------------------------------
 def _message(exception_info):
