@@ -13,6 +13,7 @@ error names the ones in conflict.
 
 import numpy as np
 
+from ..compile.diagnostics import energy_fixings, energy_rows, equation_description
 from ..errors import InitializationError
 
 DENSE_LIMIT = 600
@@ -132,9 +133,11 @@ def solve_consistent(runtime, t, y, yp, problem, tolerance=1e-10, max_iterations
     F = runtime.residual(t, y, yp)
     if np.all(np.isfinite(F)) and np.max(np.abs(F)) <= 1e-7 * (1 + np.max(np.abs(y))):
         return y, yp
+    # the energy bookkeeping follows from the other equations: never the cause
+    F[list(energy_rows(c))] = 0.0
     worst = np.argsort(-np.abs(np.nan_to_num(F, nan=np.inf)))[:3]
-    labels = [f"{c.equation_labels[i][0]} ({c.equation_labels[i][1] or 'equation'}): "
-              f"residual {F[i]:.3g}" for i in worst if not np.isclose(F[i], 0.0)]
+    labels = [f"{equation_description(c, i)}: residual {F[i]:.3g}"
+              for i in worst if not np.isclose(F[i], 0.0)]
     raise InitializationError(
         f"no consistent state found at t = {t:g} s; the equations that cannot be met: "
         + "; ".join(labels or ["(the iteration did not converge)"]))
@@ -324,6 +327,12 @@ def _initial_label(initial):
     return f"{path}.{parameter}" if parameter else label
 
 
+def _initial_labels(compiled, indices):
+    """The labels of the initial values ``indices``, the energy bookkeeping's left out."""
+    bookkeeping = energy_fixings(compiled)
+    return [_initial_label(compiled.initials[k]) for k in indices if k not in bookkeeping]
+
+
 def constraint_matrix(runtime, t, y, yp):
     """Dense dF/d(y, y'_differential) at a point."""
     return constraint_rows(runtime, t, y, yp).toarray()
@@ -350,7 +359,8 @@ def independent_musts(runtime, t, y, yp, musts):
     if independent is None:
         raise InitializationError(
             f"at t = {t:g} s the equations are singular even before initial values are applied "
-            "(a redundant constraint or a locked set that fixes the same motion twice)")
+            "(a redundant constraint or a locked set that fixes the same motion twice"
+            f"{_active_locks(runtime, t, y, yp, ': ')})")
     return ([int(k) for k, keep in zip(musts, independent) if keep],
             [int(k) for k, keep in zip(musts, independent) if not keep])
 
@@ -455,7 +465,7 @@ def constraint_rows(runtime, t, y, yp):
 
 def conflict(runtime, k, kept):
     c = runtime.compiled
-    others = [_initial_label(c.initials[j]) for j in kept]
+    others = _initial_labels(c, kept)
     with_text = f" together with {', '.join(others)}" if others else ""
     return InitializationError(
         f"initial values conflict: {_initial_label(c.initials[k])} (set explicitly, so it must "
@@ -468,9 +478,21 @@ def _diagnose(runtime, t, y, yp, problem):
     kept, dropped = independent_musts(runtime, t, y, yp, problem.hard_fix)
     if dropped:
         return RedundantMusts(kept, dropped)
+    required = _initial_labels(runtime.compiled, problem.hard_fix)
+    values = f" ({', '.join(required)})" if required else ""
     return InitializationError(
-        f"no consistent state at t = {t:g} s: the switched constraints active now cannot all "
-        "hold together with the required initial values")
+        f"no consistent state at t = {t:g} s: the locks and contacts holding now"
+        f"{_active_locks(runtime, t, y, yp, ' (', ')')} cannot all hold together with the "
+        f"required initial values{values}")
+
+
+def _active_locks(runtime, t, y, yp, before="", after=""):
+    """The switched constraints that hold at this state, by block and name ("clutch lock"),
+    between ``before`` and ``after``; "" when none holds."""
+    active = runtime.switched_active(t, y, yp) > 0.5
+    names = [f"{path} {name}" for (path, name), on in zip(runtime.compiled.switched, active)
+             if on]
+    return f"{before}{', '.join(names)}{after}" if names else ""
 
 
 class RedundantMusts(InitializationError):
