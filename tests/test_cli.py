@@ -424,7 +424,8 @@ def test_check_on_mutated_files_never_shows_a_traceback(case):
         code, out, err = drivetrain("check", path)
     assert code in (0, 1, 2), (code, err)
     if code == 0:
-        assert "is valid" in out and err == []
+        # a valid model may still get warnings (an unconnected port), each naming the file
+        assert "is valid" in out and all(f"{path}: warning:" in line for line in err), err
     else:
         assert err, out
         assert not any("internal error" in line for line in err), err

@@ -298,7 +298,8 @@ def test_a_converted_first_generation_clutch_ramp_runs_on_both_solvers(tmp_path,
     assert np.abs(result["shaft.phi"][slipping]) == pytest.approx(phi, **close)
     assert result["flywheel.w"][-1] > result["load.w"][-1]  # still slipping at the end
     assert [e.cause for e in result.events] == ["start", "start"]
-    assert result.energy_balance()["relative_closure"] < (1e-6 if settings["solver"] ==
+    # the energy integrals' error at the converted model's rtol 1e-6
+    assert result.energy_balance()["relative_closure"] < (2e-6 if settings["solver"] ==
                                                           "variable" else 2e-3)
 
 

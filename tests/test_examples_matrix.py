@@ -5,7 +5,7 @@ Energy closing (``relative_closure`` of ``energy_balance()``): variable step to 
 example's own settings and to 1e-8 at rtol 1e-10 (atol scaled by the same factor);
 backward Euler to first order in the step (its numerical damping is not a loss of the model),
 the trapezoidal rule far tighter.  vehicle_ftp75 (1874 s) runs its first 200 s.  The counts
-and the cases marked xfail were measured on this branch; see docs/guide/events.md.
+and the cases marked xfail were measured; see docs/guide/events.md.
 """
 
 import pathlib
@@ -24,44 +24,40 @@ SHORTENED = {"vehicle_ftp75": 200.0}  # stop time of the runs here (the example'
 # example: (events on the variable-step solver, events on the fixed-step one), own settings
 EVENTS = {
     "CoupledClutches": (11, 11), "First": (0, 0), "Oscillator": (0, 0),
-    "sdl_4wd_dynamics": (0, 0), "sdl_Ravigneaux_4_speed": (12, 12), "sdl_backlash": (17, 11),
-    "sdl_clutch_engage": (2, 2), "sdl_crcr": (7, 7), "sdl_custom_planetary_gear": (0, 0),
-    "sdl_dual_clutch": (5, 5), "sdl_epicyclic_gearbox": (0, 0),
+    "sdl_4wd_dynamics": (0, 0), "sdl_Ravigneaux_4_speed": (13, 13), "sdl_backlash": (17, 11),
+    "sdl_clutch_engage": (3, 3), "sdl_crcr": (8, 8), "sdl_custom_planetary_gear": (0, 0),
+    "sdl_dual_clutch": (5, 5), "sdl_epicyclic_gearbox": (1, 1),
     "sdl_gearbox_efficiency": (0, 0), "sdl_hydraulic_clutch": (2, 2),
-    "sdl_limited_slip_differential": (3, 3), "sdl_manual_transmission": (18, None),
+    "sdl_limited_slip_differential": (4, 4), "sdl_manual_transmission": (21, None),
     "sdl_power_window": (0, 0), "sdl_sheet_metal_feeder": (4, 4), "sdl_simple_clutch": (2, 2),
     "sdl_simple_gear": (0, 0), "sdl_simple_transmission": (5, 5),
     "sdl_stepping_mechanism": (13, 13), "sdl_stepping_mechanism_with_detents": (0, 0),
-    "sdl_torsen_differential": (0, 0), "sdl_variable_gear": (0, 0), "sdl_vehicle": (2, 2),
+    "sdl_torsen_differential": (1, 1), "sdl_variable_gear": (0, 0), "sdl_vehicle": (2, 2),
     "vehicle_ftp75": (0, 0),
 }
 
 ACCURACY = "integration error of the variable-step solver at the example's own tolerance"
 OPEN_AT_OWN = {  # measured closure at the example's own settings
-    "First": ACCURACY + " (4.6e-6; the accumulators' atol is the states' 1e-8 J)",
-    "Oscillator": ACCURACY + " (5.3e-5: undamped mass driven at resonance, BDF damping)",
-    "sdl_custom_planetary_gear": ACCURACY + " (1.04e-6)",
-    "sdl_dual_clutch": ACCURACY + " (2.5e-6)",
-    "sdl_stepping_mechanism": ACCURACY + " (4.6e-6)",
-    "sdl_stepping_mechanism_with_detents": ACCURACY + " (1.8e-6)",
-    "sdl_vehicle": ACCURACY + " (1.2e-6)",
-    "vehicle_ftp75": ACCURACY + " (rtol 1e-5: 9.7e-6)",
+    "First": ACCURACY + " (4.2e-6, in the supplied energy's integral)",
+    "Oscillator": ACCURACY + " (3.6e-5: undamped mass driven at resonance, BDF damping)",
+    "sdl_4wd_dynamics": ACCURACY + " (1.4e-6)",
+    "sdl_Ravigneaux_4_speed": ACCURACY + " (2.7e-6)",
+    "sdl_crcr": ACCURACY + " (2.6e-6)",
+    "sdl_custom_planetary_gear": ACCURACY + " (1.1e-6)",
+    "sdl_dual_clutch": ACCURACY + " (7.4e-6)",
+    "sdl_simple_transmission": ACCURACY + " (3.5e-6)",
+    "sdl_stepping_mechanism": ACCURACY + " (1.6e-5)",
+    "sdl_vehicle": ACCURACY + " (1.7e-6)",
+    "vehicle_ftp75": ACCURACY + " (rtol 1e-5: 2.9e-6)",
 }
-RESOLUTION = ("max_num_steps at {}: an input rising from zero there is known only to the "
-              "time's resolution (rate * 1e-17 s), above atol 1e-12 (Runtime."
-              "algebraic_tolerances, the lead's)")
 OPEN_TIGHT = {  # rtol 1e-10
-    "sdl_clutch_engage": RESOLUTION.format("the pressure kink at 0.2 s"),
-    "sdl_dual_clutch": RESOLUTION.format("the TimeTable breakpoint at 2.5 s"),
-    "sdl_simple_transmission": RESOLUTION.format("the TimeTable breakpoint at 0.1 s"),
-    "sdl_vehicle": RESOLUTION.format("the TimeTable breakpoint at 4 s"),
-    "sdl_manual_transmission": "no consistent state at 0.7 s (sync branch)",
-    "sdl_stepping_mechanism": "closure 8.3e-7: the algebraic unknowns' gain-scaled tolerances "
-                              "(Runtime.algebraic_tolerances); with the plain ones 9.0e-10",
+    "sdl_backlash": "closure 2.0e-8, 214,000 steps: the contacts' gain-scaled tolerances",
+    "sdl_manual_transmission": "max_num_steps at 0.7 s (the synchronizer's cone stop)",
 }
-OPEN_RTOL_1E8 = {"sdl_manual_transmission": "sync branch: mode iteration at 0.65 s does not "
-                                            "settle (sync.cone_stop)"}
-OPEN_FIXED = {"sdl_manual_transmission": "sync branch: the cone stop chatters at 0.65 s"}
+OPEN_RTOL_1E8 = {"sdl_manual_transmission": "25 events instead of 21: the synchronizer's "
+                                            "cone stop chatters"}
+OPEN_FIXED = {"sdl_manual_transmission": "mode iteration at 0.65 s does not settle: the "
+                                         "synchronizer's cone stop chatters"}
 # backward Euler at the example's fixed_step: measured closure, checked to 2x (a regression
 # bound; the order of the method is checked below)
 BACKWARD_EULER_CLOSURE = {

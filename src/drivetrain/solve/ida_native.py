@@ -170,7 +170,7 @@ class NativeIDA:
         self._solve_address = s.address("IDASolve")
         self._model = native.loop_functions
         self._differential = compiled.differential.astype(np.bool_)
-        self.refine = False
+        self.refine = runtime.n <= DENSE_LIMIT  # rows refined with a dense factorisation
 
     def _user_data(self, runtime):
         """The words the compiled adapters read (codegen/ida_callbacks.USER_DATA), and the
@@ -212,11 +212,12 @@ class NativeIDA:
         self.y[:], self.yp[:] = y, yp
         self._check(self.sundials.IDAReInit(self.memory, t, self.y_vector, self.yp_vector),
                     "IDAReInit")
-        if self.runtime.n <= DENSE_LIMIT:  # rows are refined with a dense factorisation
-            self.tolerances[:] = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
-            self._check(self.sundials.IDASVtolerances(self.memory, self.rtol,
-                                                      self.tolerance_vector), "IDASVtolerances")
-            self.refine = True
+        tolerances = self.atol
+        if self.refine:  # the rows are made consistent again: algebraic tolerances may be loose
+            tolerances = self.runtime.algebraic_tolerances(t, y, yp, self.atol)
+        self.tolerances[:] = self.runtime.resolvable(t, yp, tolerances)
+        self._check(self.sundials.IDASVtolerances(self.memory, self.rtol, self.tolerance_vector),
+                    "IDASVtolerances")
 
     def advance(self, grid, start, stop, tstop, recorder):
         """Integrate over grid[start:stop] without passing tstop, recording the rows.

@@ -16,6 +16,7 @@ from .initialize import (Problem, RedundantMusts, conflict, forward_substitution
 MAX_MODE_ITERATIONS = 20
 LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this times the states'
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
+TIME_RESOLUTION = 16 * np.finfo(float).eps  # relative: the times IDA can tell apart
 
 
 class ModeState:
@@ -282,6 +283,15 @@ class Runtime:
             loosest = LOOSEST_ALGEBRAIC_TOLERANCE * tolerances[algebraic]
             tolerances[algebraic] = np.clip(gains[algebraic], tolerances[algebraic], loosest)
         return tolerances
+
+    @staticmethod
+    def resolvable(t, yp, atol):
+        """Absolute tolerances no finer than what the time's resolution lets an unknown be
+        known to: an input rising at 4e6 Pa/s is known only to that rate times the spacing of
+        floating-point numbers near t (1e-17 s near 0.1 s, 6e-11 Pa), and below that IDA's
+        error test can never pass (it stops with max_num_steps)."""
+        resolution = TIME_RESOLUTION * max(abs(t), 1.0)
+        return np.maximum(atol, resolution * np.abs(yp))
 
     def _index1_matrix(self, t, y, yp):
         """dF/dz for the algebraic unknowns z and dF/dx' for the differential ones x."""
