@@ -448,7 +448,7 @@ def test_synchronizer_initial_states_set_the_inner_blocks(block, state, dog, exp
     dogs = {path: leaves[path].values["clutch_initial_state"] for path in names}
     wanted = {path: "disengaged" for path in names}
     cones = {path: leaves[path].values["initial_state"] for path in leaves
-             if path.startswith("c.cone") and path != "c.cone_stop"}
+             if path.startswith("c.cone") and "_stop" not in path}
     wanted_cones = {path: "unlocked" for path in cones}
     if cone_locked:
         hub = "" if block == "Synchronizer" else ("_a" if side < 0 else "_b")
@@ -457,10 +457,11 @@ def test_synchronizer_initial_states_set_the_inner_blocks(block, state, dog, exp
             wanted[f"c.dog{hub}"] = "engaged"
     assert dogs == wanted and cones == wanted_cones
     assert all("initial_shift_linkage_position" in leaves[p].explicit for p in names)
-    stop = leaves["c.cone_stop"].values["initial_relative_position"]
+    seat_stop = "c.cone_stop" if block == "Synchronizer" else "c.cone_stop_a"
+    stop = leaves[seat_stop].values["initial_relative_position"]
     deflection = leaves["c.detent"].values["initial_relative_position"]
     assert stop + deflection == pytest.approx(position * MM, rel=1e-12)
-    assert "initial_relative_position" not in leaves["c.cone_stop"].explicit
+    assert "initial_relative_position" not in leaves[seat_stop].explicit
     if not cone_locked:
         assert stop == 0.0
     elif dog_locked:   # past the notch: nothing presses the cone, it rests at the clearance
@@ -479,7 +480,8 @@ def test_double_sided_shifts_to_the_side_of_the_travel(side):
     dw = 10.0                # the ring turns at 10 rad/s, hub A at 0, hub B at 20
     contact, lock = ramp_truths(4000.0, 0.1, 0.2, dw)
     bound = "lower" if side < 0 else "upper"
-    assert event_time(result, "c.cone_stop", f"mode free -> {bound} contact") == pytest.approx(
+    seat = "c.cone_stop_a" if side < 0 else "c.cone_stop_b"
+    assert event_time(result, seat, f"mode free -> {bound} contact") == pytest.approx(
         contact, rel=1e-3)
     cone_lock = [e.time for e in result.events
                  if e.block == f"c.cone_{hub}" and e.change.endswith("-> locked")]

@@ -267,12 +267,19 @@ def add_cone_clutch(c, block, name, cone_locked):
     return cone
 
 
-def add_detent_and_cone_linkage(c, block, upper, lower, sign, cone_locked):
-    """The detent between the shift linkage (detent.R) and the cone linkage, which a hard stop
-    holds between ``lower`` and ``upper``; a force sensor reports the stop's force (positive
-    against the upper bound) at ``normal.F``, a motion sensor the position at ``position.P``.
-    ``sign``: the travel direction of the cone clutch that may start locked."""
+def add_detent_and_cone_linkage(c, block, seats, back, sign, cone_locked):
+    """The detent between the shift linkage (detent.R) and the cone linkage, a massless slider.
+
+    ``seats``: (cone, side) pairs, one per cone clutch: a Translational Hard Stop
+    [cone_stop<suffix>] at side * z_c (side +1 or -1; its other bound out of reach) is that
+    cone's seat, and a force sensor [normal<suffix>] gives the cone's N input the seat's force,
+    positive when the linkage presses the cone (the suffix is the cone's, after "cone").  So a
+    cone is pressed only by the linkage pushing onto it; a pull at the seat counts as zero in the
+    Cone Clutch, and no other stop's force reaches it.  ``back``: the bound of the back stop
+    [back_stop] on the side opposite to ``sign`` (None: no back stop).  A motion sensor gives the
+    position at ``position.P``.  ``sign``: the side of the cone clutch that may start locked."""
     v = block.values
+    gap = v["ring_hub_clearance_when_cone_clutch_disengaged"]
     cone_position = v["cone_clutch_initial_shift_linkage_position"]
     dog_position = v["dog_clutch_initial_shift_linkage_position"]
     if cone_locked:
@@ -285,18 +292,38 @@ def add_detent_and_cone_linkage(c, block, upper, lower, sign, cone_locked):
                         friction_velocity_threshold=v["friction_velocity_threshold"]))
     # the detent's deflection is the shift linkage's position relative to the cone linkage's
     detent.values["initial_relative_position"] = dog_position - cone_position
-    stop = c.add("cone_stop", "TranslationalHardStop")
+    sensor = c.add("position", "IdealTranslationalMotionSensor")
+    sensor.values["initial_position"] = cone_position
+    c.add("ground", "MechanicalTranslationalReference")
+    c.connect("detent.C", "position.R")
+    c.connect("position.C", "ground.V")
+    for cone, side in seats:
+        suffix = cone[len("cone"):]
+        seat = f"cone_stop{suffix}"
+        upper, lower = (gap, -FAR) if side > 0 else (FAR, -gap)
+        _add_stop(c, block, seat, upper, lower, cone_position)
+        c.add(f"normal{suffix}", "IdealForceSensor")
+        # the sensor reads the force through it from R to C: towards a lower seat, reversed
+        toward, away = ("R", "C") if side > 0 else ("C", "R")
+        c.connect("detent.C", f"normal{suffix}.{toward}")
+        c.connect(f"normal{suffix}.{away}", f"{seat}.R")
+        c.connect(f"{seat}.C", "ground.V")
+        c.connect(f"normal{suffix}.F", f"{cone}.N")
+    if back is not None:
+        _add_stop(c, block, "back_stop", FAR if sign > 0 else back,
+                  back if sign > 0 else -FAR, cone_position)
+        c.connect("detent.C", "back_stop.R")
+        c.connect("back_stop.C", "ground.V")
+
+
+def _add_stop(c, block, name, upper, lower, position):
+    """A stop of the cone linkage with the cone-clutch ring stop's stiffness and damping."""
+    v = block.values
+    stop = c.add(name, "TranslationalHardStop")
     set_si(stop, dict(upper_bound=upper, lower_bound=lower,
                       contact_stiffness=v["cone_clutch_ring_stop_stiffness"],
                       contact_damping=v["cone_clutch_ring_stop_damping"]))
-    sensor = c.add("position", "IdealTranslationalMotionSensor")
-    c.add("normal", "IdealForceSensor")
-    c.add("ground", "MechanicalTranslationalReference")
-    stop.values["initial_relative_position"] = cone_position
-    sensor.values["initial_position"] = cone_position
-    c.connect("detent.C", "normal.R", "position.R")
-    c.connect("normal.C", "cone_stop.R")
-    c.connect("cone_stop.C", "position.C", "ground.V")
+    stop.values["initial_relative_position"] = position
 
 
 def _initial(inner, block, key, name):

@@ -123,9 +123,13 @@ def engaged_normal_force(signal, threshold):
     return ca.if_else(margin > 0, signal, 0.0), margin
 
 
-def loaded_friction(component, b, slip, lever=1.0):
+def loaded_friction(component, b, slip, lever=1.0, engaged=None):
     """(kinetic, static, margin) of a contact loaded by its N port above its threshold force:
-    k_K(slip) N r and k_S N r, r the lever (1 for a translational contact)."""
+    k_K(slip) N r and k_S N r, r the lever (1 for a translational contact).  ``engaged``: a
+    mode (1 engaged, 0 not) that the block sets at the engagement events; given, it alone
+    decides whether N acts, so that a force that steps at the threshold steps only there."""
     normal, margin = engaged_normal_force(b.port("N").u, b.p.threshold_force)
+    if engaged is not None:
+        normal = ca.if_else(engaged == 1, b.port("N").u, 0.0)
     kinetic = kinetic_coefficient(component, b, slip) * normal * lever
     return kinetic, b.p.static_friction_coefficient * normal * lever, margin

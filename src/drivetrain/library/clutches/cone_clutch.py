@@ -30,8 +30,10 @@ class ConeClutch(FrictionClutchBase):
         tau_S = k_S * F_N * r_eff           (static limits +-tau_S while locked)
 
     Slipping, the torque passed from B to F is t = -M * tau_K: it opposes the slip
-    w = w_F - w_B.  The clutch is engaged (can lock and hold torque) only while N > F_th; it
-    locks when the slip enters the velocity tolerance band (or reverses) and breaks away when
+    w = w_F - w_B.  The clutch is engaged (can lock and hold torque) only while N > F_th: a
+    mode that changes only where N crosses F_th (an event), so that the torque, which steps by
+    k F_th r_eff there, steps exactly at the crossing and not inside an integration step; a
+    locked clutch whose N falls through F_th lets go there.  It locks when the slip enters the velocity tolerance band (or reverses) and breaks away when
     the torque it holds leaves [-tau_S, tau_S].  The state machine (locking, break-away, the
     mode logged as ``mode``: +1 forward, 0 locked, -1 reverse) is FrictionClutchBase's;
     dissipated power |w * tau_K| while slipping, zero while locked.
@@ -78,5 +80,14 @@ class ConeClutch(FrictionClutchBase):
         p = b.p
         d_o, d_i = p.contact_surface_maximum_diameter, p.contact_surface_minimum_diameter
         radius = (d_o ** 3 - d_i ** 3) / (3.0 * ca.sin(p.cone_half_angle) * (d_o ** 2 - d_i ** 2))
-        tau_k, tau_s, margin = loaded_friction(self, b, w, radius)
+        engaged = b.mode("engaged", 0, log=False)  # set at the engagement events
+        tau_k, tau_s, margin = loaded_friction(self, b, w, radius, engaged)
         return tau_k, tau_s, -tau_s, 0.0, margin
+
+    def transition(self, state):
+        """The engagement mode follows N against F_th; once it does, the friction state machine
+        decides on the limits that it sets."""
+        engaged = 1 if state["engagement"] > 0 else 0
+        if engaged != state.mode("engaged"):
+            return {"engaged": engaged}
+        return super().transition(state)

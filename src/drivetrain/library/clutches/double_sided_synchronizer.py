@@ -22,13 +22,13 @@ class DoubleSidedSynchronizer(Composite):
       a back stop (each side's retracted position is the other side's travel); each carries
       half of the shift linkages' viscous friction, so S feels all of it once; X1 is the
       linkage position (negative towards A: -(z_gap + h) fully engaged with A);
-    * one Translational Detent [detent] between S and the cone linkage, a massless slider held
-      by a Translational Hard Stop [cone_stop] within +-z_c (the cone clutch clearance); its
-      position [position] is X2;
-    * two Cone Clutches, [cone_a] between HA and R and [cone_b] between HB and R, whose normal
-      forces are the cone linkage's force on the stop [normal]: pressing the upper bound
-      (+z_c) is cone B's normal force, the lower bound (-z_c) cone A's (through [pull], a gain
-      of -1; each cone counts a negative force as zero).
+    * one Translational Detent [detent] between S and the cone linkage, a massless slider
+      between the two cones' seats, Translational Hard Stops [cone_stop_a] at -z_c and
+      [cone_stop_b] at +z_c (z_c the cone clutch clearance); its position [position] is X2;
+    * two Cone Clutches, [cone_a] between HA and R and [cone_b] between HB and R, each pressed
+      by the force of the linkage on its own seat ([normal_a], [normal_b]), positive when the
+      linkage pushes onto that cone: neither cone ever sees the other's seat force, and a seat
+      that pulls as the linkage leaves it counts as zero.
 
     The reference's description of the assembly mentions "two modified Dog Clutch blocks" where
     the schematic and the text mean two modified Cone Clutches; that is what is built.  Other
@@ -64,13 +64,10 @@ class DoubleSidedSynchronizer(Composite):
         drag = v["shift_linkages_viscous_friction_coefficient"] / 2.0
         add_dog_clutch(c, self, "dog_a", NEGATIVE, NO_BACK_STOP, drag, dog and side < 0)
         add_dog_clutch(c, self, "dog_b", POSITIVE, NO_BACK_STOP, drag, dog and side > 0)
-        gap = v["ring_hub_clearance_when_cone_clutch_disengaged"]
-        add_detent_and_cone_linkage(c, self, gap, -gap, side, cone)
         add_cone_clutch(c, self, "cone_a", cone and side < 0)
         add_cone_clutch(c, self, "cone_b", cone and side > 0)
-        c.add("pull", "Gain", gain=-1.0)
-        c.connect("normal.F", "pull.in", "cone_b.N")
-        c.connect("pull.out", "cone_a.N")
+        add_detent_and_cone_linkage(c, self, [("cone_a", -1.0), ("cone_b", 1.0)], None, side,
+                                    cone)
         c.connect("dog_a.S", "dog_b.S", "detent.R")
         c.connect("dog_a.R", "dog_b.R", "cone_a.F", "cone_b.F")
         c.connect("dog_a.H", "cone_a.B")

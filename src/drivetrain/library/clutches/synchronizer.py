@@ -3,7 +3,7 @@ and a dog clutch that then locks them; built from those blocks."""
 
 from drivetrain.core import Composite, Rotational, SignalOut, Translational
 from drivetrain.library.clutches._dog_teeth import (
-    BACK_STOP, FAR, NEGATIVE, add_cone_clutch, add_detent_and_cone_linkage, add_dog_clutch,
+    BACK_STOP, NEGATIVE, add_cone_clutch, add_detent_and_cone_linkage, add_dog_clutch,
     synchronizer_parameters, validate_synchronizer)
 
 INITIAL_STATES = ("both_clutches_unlocked", "cone_clutch_locked", "both_clutches_locked")
@@ -19,13 +19,15 @@ class Synchronizer(Composite):
       linkage position is X1;
     * a Translational Detent [detent] (by peak force and notch width), its slider on S, its
       case on the cone-clutch linkage;
-    * the cone-clutch linkage: a massless slider held by a Translational Hard Stop
-      [cone_stop] between 0 (or nowhere, without the back stop) and the cone clutch's
-      ring-hub clearance z_c (mirrored for a negative travel direction); its position
+    * the cone-clutch linkage: a massless slider between the detent and two Translational Hard
+      Stops: the cone's seat [cone_stop] at the cone clutch's ring-hub clearance z_c and, with
+      the back stop, [back_stop] at 0 (mirrored for a negative travel direction); its position
       [position] is X2;
     * the modified Cone Clutch: a Cone Clutch [cone] between H (its B) and R (its F) whose
-      normal force is the force of the cone linkage on its stop [normal], measured positive
-      in the engaging direction (a pull counts as zero, as for the Cone Clutch).
+      normal force is the force of the cone linkage on its seat [normal], positive when the
+      linkage pushes onto the cone.  So in neutral the cone transmits no torque: the back
+      stop's force never reaches it, and a seat that pulls as the linkage leaves it (its
+      damping) counts as zero, as any negative N in the Cone Clutch.
 
     So, shifting: the linkage carries the cone ring with it through the detent until the cone
     faces meet at z_c; the detent then passes up to its peak force as normal force, and the
@@ -36,10 +38,10 @@ class Synchronizer(Composite):
     negative travel direction they are negative, as for the Double-Sided Synchronizer).
 
     Choices where the reference is silent: the contact surface minimum diameter (100 mm) is the
-    Cone Clutch's default; the threshold force defaults to 0 N (the cone's normal force falls
-    through any positive threshold when the linkage passes the detent, and the Cone Clutch's
-    torque steps there, which the consistent-state solve at that event cannot always
-    follow); the stops act as spring and damper;
+    Cone Clutch's default; the threshold force defaults to 0 N (the cone then lets go where its
+    normal force has vanished; with a positive threshold, where the force falls through it as
+    the linkage passes the detent); the stops act as spring and damper (the reference has one
+    stiffness and one damping for the cone-clutch ring stops: both stops take them);
     the shift linkages' viscous friction acts on S (in the Dog Clutch), and a zero value is
     passed on as 1e-9 N/(m/s) (the Dog Clutch's massless linkage needs a drag); the tab-named
     ``detent_viscous_friction_coefficient`` and ``shift_linkages_viscous_friction_coefficient``
@@ -82,18 +84,9 @@ class Synchronizer(Composite):
         back = v["hard_stop_at_back_of_shift_linkage"]
         add_dog_clutch(c, self, "dog", v["linkage_travel_direction"], back,
                        v["shift_linkages_viscous_friction_coefficient"], dog_locked)
-        gap = v["ring_hub_clearance_when_cone_clutch_disengaged"]
-        behind = 0.0 if back == BACK_STOP else FAR
-        if self.sign() > 0:
-            add_detent_and_cone_linkage(c, self, gap, -behind, 1.0, cone_locked)
-            normal = "normal.F"
-        else:
-            add_detent_and_cone_linkage(c, self, behind, -gap, -1.0, cone_locked)
-            c.add("pull", "Gain", gain=-1.0)
-            c.connect("normal.F", "pull.in")
-            normal = "pull.out"
         add_cone_clutch(c, self, "cone", cone_locked)
-        c.connect(normal, "cone.N")
+        add_detent_and_cone_linkage(c, self, [("cone", self.sign())],
+                                    0.0 if back == BACK_STOP else None, self.sign(), cone_locked)
         c.connect("dog.S", "detent.R")
         c.connect("dog.R", "cone.F")
         c.connect("dog.H", "cone.B")

@@ -5,6 +5,7 @@ import casadi as ca
 from drivetrain.core import Choice, Param, TwoPortTranslational, rules
 
 FREE, UPPER, LOWER = 0, 1, -1
+SLOW = 1e-9  # m/s: on a bound, a speed below this is round-off
 ON_BOUND = 1e-10  # m (relative to the bound when larger than 1 m): "on the bound"
 
 
@@ -73,8 +74,13 @@ class TranslationalHardStop(TwoPortTranslational):
             return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
 
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
-        b.zero_crossing(x - p.upper_bound, "upper bound")
-        b.zero_crossing(x - p.lower_bound, "lower bound")
+        # in contact, the bound's event is moved inside by twice the band: a contact held at
+        # rest on its bound (kept by the rule below) still lets go where it clearly separates
+        release = 2.0 * ON_BOUND
+        b.zero_crossing(x - p.upper_bound + ca.if_else(
+            mode == UPPER, release * ca.fmax(1.0, ca.fabs(p.upper_bound)), 0.0), "upper bound")
+        b.zero_crossing(x - p.lower_bound - ca.if_else(
+            mode == LOWER, release * ca.fmax(1.0, ca.fabs(p.lower_bound)), 0.0), "lower bound")
         dissipated = b.output("power_dissipated",
                               by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
@@ -118,13 +124,17 @@ def _next_region(x, v, upper, lower, current):
     The velocity condition gives the rule a hysteresis that the event handling needs: the
     state is made consistent after each mode change, and that projection may move x by a
     small amount back across the bound that was just crossed; deciding on position alone
-    would then switch the mode straight back, and the same crossing would recur."""
+    would then switch the mode straight back, and the same crossing would recur.  On a bound,
+    a speed below SLOW is round-off and keeps a contact: one whose force decays to nothing
+    while it is held (a massless body coming to rest on the bound) does not let go on the
+    sign of that round-off; it lets go once the body is clearly inside (its event is there)."""
+    still = abs(v) <= SLOW
     if current == UPPER:
-        if v > 0.0 or x > upper + _band(upper) or (v == 0.0 and _on(x, upper)):
+        if v > 0.0 or x > upper + _band(upper) or (still and _on(x, upper)):
             return UPPER
         return LOWER if x < lower and v < 0.0 else FREE
     if current == LOWER:
-        if v < 0.0 or x < lower - _band(lower) or (v == 0.0 and _on(x, lower)):
+        if v < 0.0 or x < lower - _band(lower) or (still and _on(x, lower)):
             return LOWER
         return UPPER if x > upper and v > 0.0 else FREE
     if (x > upper and v >= 0.0) or (_on(x, upper) and v > 0.0):
