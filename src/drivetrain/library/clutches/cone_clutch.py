@@ -11,6 +11,7 @@ from drivetrain.library.clutches._kinetic_coefficient import (
     validate_kinetic_coefficient)
 
 RIGHT_ANGLE = math.pi / 2 * (1 + 1e-12)  # rad, with room for the round-off of 90 deg
+ENGAGEMENT_BAND = 1e-6  # N: the hysteresis of the engagement at the threshold force
 
 
 class ConeClutch(FrictionClutchBase):
@@ -33,7 +34,9 @@ class ConeClutch(FrictionClutchBase):
     w = w_F - w_B.  The clutch is engaged (can lock and hold torque) only while N > F_th: a
     mode that changes only where N crosses F_th (an event), so that the torque, which steps by
     k F_th r_eff there, steps exactly at the crossing and not inside an integration step; a
-    locked clutch whose N falls through F_th lets go there.  It locks when the slip enters the velocity tolerance band (or reverses) and breaks away when
+    locked clutch whose N falls through F_th lets go there.  The crossing has a hysteresis of
+    1e-6 N (engaged above F_th + 2e-6 N, released below F_th + 1e-6 N), so that a force decaying
+    to zero with a zero threshold does not flip it on round-off.  It locks when the slip enters the velocity tolerance band (or reverses) and breaks away when
     the torque it holds leaves [-tau_S, tau_S].  The state machine (locking, break-away, the
     mode logged as ``mode``: +1 forward, 0 locked, -1 reverse) is FrictionClutchBase's;
     dissipated power |w * tau_K| while slipping, zero while locked.
@@ -81,7 +84,11 @@ class ConeClutch(FrictionClutchBase):
         d_o, d_i = p.contact_surface_maximum_diameter, p.contact_surface_minimum_diameter
         radius = (d_o ** 3 - d_i ** 3) / (3.0 * ca.sin(p.cone_half_angle) * (d_o ** 2 - d_i ** 2))
         engaged = b.mode("engaged", 0, log=False)  # set at the engagement events
-        tau_k, tau_s, margin = loaded_friction(self, b, w, radius, engaged)
+        tau_k, tau_s, _ = loaded_friction(self, b, w, radius, engaged)
+        # engages above F_th + 2 band, lets go below F_th + band: a normal force that decays
+        # to nothing (a linkage at rest on its seat) does not engage and let go on round-off
+        band = ca.if_else(engaged == 1, ENGAGEMENT_BAND, 2.0 * ENGAGEMENT_BAND)
+        margin = b.port("N").u - p.threshold_force - band
         return tau_k, tau_s, -tau_s, 0.0, margin
 
     def transition(self, state):

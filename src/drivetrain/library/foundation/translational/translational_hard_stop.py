@@ -95,7 +95,7 @@ class TranslationalHardStop(TwoPortTranslational):
         if state.initial:
             new = _initial_region(x, v, upper, lower)
         else:
-            new = _next_region(x, v, upper, lower, current)
+            new = _next_region(x, v, upper, lower, current, state["f"])
         return {"mode": new} if new != current else None
 
 
@@ -116,7 +116,7 @@ def _initial_region(x, v, upper, lower):
     return FREE
 
 
-def _next_region(x, v, upper, lower, current):
+def _next_region(x, v, upper, lower, current, f):
     """The region after an event: a contact begins when the body is beyond a bound (or on it)
     and moving outwards, and ends when it is back on the bound or inside and not moving
     outwards.
@@ -127,14 +127,15 @@ def _next_region(x, v, upper, lower, current):
     would then switch the mode straight back, and the same crossing would recur.  On a bound,
     a speed below SLOW is round-off and keeps a contact: one whose force decays to nothing
     while it is held (a massless body coming to rest on the bound) does not let go on the
-    sign of that round-off; it lets go once the body is clearly inside (its event is there)."""
+    sign of that round-off, nor while the contact still pushes (f); it lets go once the body
+    is clearly inside (its event is there)."""
     still = abs(v) <= SLOW
     if current == UPPER:
-        if v > 0.0 or x > upper + _band(upper) or (still and _on(x, upper)):
+        if v > 0.0 or x > upper + _band(upper) or (_on(x, upper) and (still or f > 0.0)):
             return UPPER
         return LOWER if x < lower and v < 0.0 else FREE
     if current == LOWER:
-        if v < 0.0 or x < lower - _band(lower) or (still and _on(x, lower)):
+        if v < 0.0 or x < lower - _band(lower) or (_on(x, lower) and (still or f < 0.0)):
             return LOWER
         return UPPER if x > upper and v > 0.0 else FREE
     if (x > upper and v >= 0.0) or (_on(x, upper) and v > 0.0):
