@@ -314,7 +314,12 @@ class DogClutch(FrictionClutchBase):
         s = self.direction()
         z, v_z, w = s * state["x"], s * state["v"], state["w"]
         gap, h = v["ring_hub_clearance_when_disengaged"], v["tooth_height"]
-        allowed = abs(w) < v["maximum_engagement_velocity"]
+        # the slip is below the maximum engagement velocity; at the limit (where its event
+        # puts the state) the direction of |w| decides, so that the projection after a mode
+        # change cannot flip the decision on round-off
+        shrinking = 0.0 if dynamic else -math.copysign(1.0, w) * state["a"]
+        allowed = bool(side(v["maximum_engagement_velocity"] - abs(w), shrinking,
+                            int(state.mode("blocked")) == OPEN))
         if dynamic:
             teeth = v["number_of_teeth"]
             pitch = 2.0 * math.pi / teeth
