@@ -28,7 +28,7 @@ EVENTS = {
     "sdl_clutch_engage": (3, 3), "sdl_crcr": (8, 8), "sdl_custom_planetary_gear": (0, 0),
     "sdl_dual_clutch": (5, 5), "sdl_epicyclic_gearbox": (1, 1),
     "sdl_gearbox_efficiency": (0, 0), "sdl_hydraulic_clutch": (2, 2),
-    "sdl_limited_slip_differential": (4, 4), "sdl_manual_transmission": (21, None),
+    "sdl_limited_slip_differential": (4, 4), "sdl_manual_transmission": (20, 15),
     "sdl_power_window": (0, 0), "sdl_sheet_metal_feeder": (4, 4), "sdl_simple_clutch": (2, 2),
     "sdl_simple_gear": (0, 0), "sdl_simple_transmission": (5, 5),
     "sdl_stepping_mechanism": (13, 13), "sdl_stepping_mechanism_with_detents": (0, 0),
@@ -52,12 +52,11 @@ OPEN_AT_OWN = {  # measured closure at the example's own settings
 }
 OPEN_TIGHT = {  # rtol 1e-10
     "sdl_backlash": "closure 2.0e-8, 214,000 steps: the contacts' gain-scaled tolerances",
-    "sdl_manual_transmission": "max_num_steps at 0.7 s (the synchronizer's cone stop)",
+    "sdl_manual_transmission": "16 events instead of 20: the cone's same-instant break-away "
+                               "and relock pairs depend on the tolerance",
 }
-OPEN_RTOL_1E8 = {"sdl_manual_transmission": "25 events instead of 21: the synchronizer's "
-                                            "cone stop chatters"}
-OPEN_FIXED = {"sdl_manual_transmission": "mode iteration at 0.65 s does not settle: the "
-                                         "synchronizer's cone stop chatters"}
+OPEN_RTOL_1E8 = {}
+OPEN_FIXED = {}
 # backward Euler at the example's fixed_step: measured closure, checked to 2x (a regression
 # bound; the order of the method is checked below)
 BACKWARD_EULER_CLOSURE = {
@@ -66,7 +65,7 @@ BACKWARD_EULER_CLOSURE = {
     "sdl_crcr": 7.3e-4, "sdl_custom_planetary_gear": 1.4e-4, "sdl_dual_clutch": 2.8e-4,
     "sdl_epicyclic_gearbox": 3.7e-4, "sdl_gearbox_efficiency": 4.5e-3,
     "sdl_hydraulic_clutch": 3.0e-4, "sdl_limited_slip_differential": 1.6e-4,
-    "sdl_manual_transmission": 1.0, "sdl_power_window": 3.9e-3,
+    "sdl_manual_transmission": 2.7e-5, "sdl_power_window": 3.9e-3,
     "sdl_sheet_metal_feeder": 1.5e-3, "sdl_simple_clutch": 6.8e-4, "sdl_simple_gear": 1.2e-4,
     "sdl_simple_transmission": 1.2e-4, "sdl_stepping_mechanism": 0.108,
     "sdl_stepping_mechanism_with_detents": 2.6e-2, "sdl_torsen_differential": 9.2e-5,

@@ -49,7 +49,7 @@ BAND_EDGE = 1e-6  # relative width of the edge of the velocity band where events
 ROUND_OFF_ACCELERATION = 1e-9  # rad/s^2 (m/s^2): slip accelerations below this are round-off
 # the relative round-off of a slip acceleration that other locks hold at zero: the consistent
 # state after an event meets their constraints only to the solver's tolerance
-SHARED_ROUND_OFF = 1e-4
+SHARED_ROUND_OFF = 1e-6
 # The torque (force) a locked one-way part may carry past its limit before it lets go.  Not
 # exactly zero: a one-way lock that starts carrying no torque (at rest at t = 0) must see its
 # release as a sign change of its event function, and the integrator's error in the held
