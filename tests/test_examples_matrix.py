@@ -40,18 +40,15 @@ ACCURACY = "integration error of the variable-step solver at the example's own t
 OPEN_AT_OWN = {  # measured closure at the example's own settings
     "First": ACCURACY + " (4.2e-6, in the supplied energy's integral)",
     "Oscillator": ACCURACY + " (3.6e-5: undamped mass driven at resonance, BDF damping)",
-    "sdl_4wd_dynamics": ACCURACY + " (1.4e-6)",
     "sdl_Ravigneaux_4_speed": ACCURACY + " (2.7e-6)",
     "sdl_crcr": ACCURACY + " (2.6e-6)",
     "sdl_custom_planetary_gear": ACCURACY + " (1.1e-6)",
     "sdl_dual_clutch": ACCURACY + " (7.4e-6)",
     "sdl_simple_transmission": ACCURACY + " (3.5e-6)",
     "sdl_stepping_mechanism": ACCURACY + " (1.6e-5)",
-    "sdl_vehicle": ACCURACY + " (1.7e-6)",
     "vehicle_ftp75": ACCURACY + " (rtol 1e-5: 2.9e-6)",
 }
 OPEN_TIGHT = {  # rtol 1e-10
-    "sdl_backlash": "closure 2.0e-8, 214,000 steps: the contacts' gain-scaled tolerances",
     "sdl_manual_transmission": "16 events instead of 20: the cone's same-instant break-away "
                                "and relock pairs depend on the tolerance",
 }

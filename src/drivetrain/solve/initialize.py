@@ -286,18 +286,21 @@ def _max_abs_diag(H):
 
 
 def _matrix(rows, cols, vals, m, n):
+    """The matrix of the entries (rows, cols, vals), duplicates summed: dense for a small
+    problem (building a sparse one costs more than the dense algebra), else sparse."""
+    if m + n <= DENSE_LIMIT:
+        matrix = np.zeros((m, n))
+        np.add.at(matrix, (rows, cols), vals)
+        return matrix
     import scipy.sparse as sp
 
     return sp.csr_matrix((vals, (rows, cols)), shape=(m, n))
 
 
 def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
-    import scipy.sparse as sp
-
-    K = sp.bmat([[H + sp.diags(damping), C.T], [C, None]], format="csc")
     rhs = -np.concatenate([gradient, cvec])
-    if nu + m_rows <= DENSE_LIMIT:
-        dense = K.toarray()
+    if isinstance(C, np.ndarray):
+        dense = np.block([[H + np.diag(damping), C.T], [C, np.zeros((m_rows, m_rows))]])
         try:
             solution = np.linalg.solve(dense, rhs)
         except np.linalg.LinAlgError:
@@ -307,7 +310,10 @@ def _solve_kkt(H, C, gradient, cvec, damping, nu, m_rows):
         if np.max(np.abs(dense @ solution - rhs)) > 1e-6 * (1 + np.max(np.abs(rhs))):
             return None
         return solution
+    import scipy.sparse as sp
     import scipy.sparse.linalg as spla
+
+    K = sp.bmat([[H + sp.diags(damping), C.T], [C, None]], format="csc")
 
     try:
         lu = spla.splu(K)

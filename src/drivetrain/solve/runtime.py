@@ -17,6 +17,7 @@ MAX_MODE_ITERATIONS = 20
 LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this times the states'
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
 TIME_RESOLUTION = 16 * np.finfo(float).eps  # relative: the times IDA can tell apart
+DENSE_INDEX1 = 200  # unknowns up to which the index-1 matrix is factored dense
 
 
 class ModeState:
@@ -218,16 +219,13 @@ class Runtime:
         that an event function sitting at zero does not flicker in sign.  Then, differentiating
         F = 0 along the solution, F_z z' + F_x' x'' = -(F_t + F_x x') gives the algebraic
         rates z' (z algebraic, x differential); the left matrix is the index-1 one."""
-        import scipy.sparse.linalg as spla
-
         c = self.compiled
         algebraic = ~c.differential
         if not algebraic.any():
             return y, yp
         y, yp = np.array(y, dtype=float), np.array(yp, dtype=float)
-        try:
-            solve = spla.splu(self._index1_matrix(t, y, yp)).solve
-        except RuntimeError:  # singular: restart from the state as it is
+        solve = self._index1_solver(t, y, yp)
+        if solve is None:  # singular: restart from the state as it is
             return y, yp
         for _ in range(RESTART_NEWTON_STEPS):
             step = solve(-self.residual(t, y, yp))
@@ -258,23 +256,24 @@ class Runtime:
         The gains, dz/dx = -(M^-1 F_x) restricted to z (M the index-1 matrix), are estimated on
         three vectors of random signs scaled by the states' tolerances."""
         import scipy.sparse as sp
-        import scipy.sparse.linalg as spla
 
         c = self.compiled
         tolerances = np.array(atol, dtype=float)
         states = np.flatnonzero(c.differential)
         if states.size == 0 or states.size == self.n:
             return tolerances
-        try:
-            solve = spla.splu(self._index1_matrix(t, y, yp)).solve
-        except RuntimeError:  # singular here: keep the tolerances as they are
+        solve = self._index1_solver(t, y, yp)
+        if solve is None:  # singular here: keep the tolerances as they are
             return tolerances
         j0 = self.jacobian(t, y, yp, 0.0)
         on_states = c.differential[c.jac_cols]
         state_column = np.cumsum(c.differential) - 1
-        f_x = sp.csc_matrix((j0[on_states], (c.jac_rows[on_states],
-                                             state_column[c.jac_cols[on_states]])),
-                            shape=(self.n, states.size))
+        entries = (j0[on_states], (c.jac_rows[on_states], state_column[c.jac_cols[on_states]]))
+        if self.n <= DENSE_INDEX1:
+            f_x = np.zeros((self.n, states.size))
+            np.add.at(f_x, entries[1], entries[0])
+        else:
+            f_x = sp.csc_matrix(entries, shape=(self.n, states.size))
         signs = np.random.default_rng(7).choice([-1.0, 1.0], size=(states.size, 3))
         change = solve(-(f_x @ (signs * tolerances[states, None])))
         gains = np.max(np.abs(change), axis=1)
@@ -293,15 +292,40 @@ class Runtime:
         resolution = TIME_RESOLUTION * max(abs(t), 1.0)
         return np.maximum(atol, resolution * np.abs(yp))
 
-    def _index1_matrix(self, t, y, yp):
-        """dF/dz for the algebraic unknowns z and dF/dx' for the differential ones x."""
-        import scipy.sparse as sp
-
+    def _index1_values(self, t, y, yp):
+        """The entries (at the Jacobian's positions) of the index-1 matrix: dF/dz for the
+        algebraic unknowns z and dF/dx' for the differential ones x."""
         c = self.compiled
         j0 = self.jacobian(t, y, yp, 0.0)
         j1 = self.jacobian(t, y, yp, 1.0) - j0
-        values = np.where(c.differential[c.jac_cols], j1, j0)
-        return sp.csc_matrix((values, (c.jac_rows, c.jac_cols)), shape=(self.n, self.n))
+        return np.where(c.differential[c.jac_cols], j1, j0)
+
+    def _index1_matrix(self, t, y, yp):
+        """The index-1 matrix, sparse."""
+        import scipy.sparse as sp
+
+        c = self.compiled
+        return sp.csc_matrix((self._index1_values(t, y, yp), (c.jac_rows, c.jac_cols)),
+                             shape=(self.n, self.n))
+
+    def _index1_solver(self, t, y, yp):
+        """A solve with the index-1 matrix, factored once; None when it is singular.  Dense
+        up to DENSE_INDEX1 unknowns, where that is faster than a sparse factorisation."""
+        import scipy.linalg
+        import scipy.sparse.linalg as spla
+
+        if self.n > DENSE_INDEX1:
+            try:
+                return spla.splu(self._index1_matrix(t, y, yp)).solve
+            except RuntimeError:
+                return None
+        c = self.compiled
+        matrix = np.zeros((self.n, self.n))
+        np.add.at(matrix, (c.jac_rows, c.jac_cols), self._index1_values(t, y, yp))
+        factors = scipy.linalg.lu_factor(matrix, check_finite=False)
+        if not np.all(np.abs(np.diag(factors[0])) > 0.0):
+            return None
+        return lambda b: scipy.linalg.lu_solve(factors, b, check_finite=False)
 
     def decide_modes(self, t, y, yp, recorder, initial=False):
         """Run every block's transition rule on one consistent state until no mode changes."""
