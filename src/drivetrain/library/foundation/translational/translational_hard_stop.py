@@ -24,10 +24,11 @@ class TranslationalHardStop(TwoPortTranslational):
 
     f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
     region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
-    that changes only at events: zero crossings of x - upper and x - lower stop the integrator
-    and ``transition`` decides the region from x and the direction of v (contact begins
-    beyond a bound moving outwards and ends inside it moving inwards; at the start the
-    position alone decides, with v breaking the tie on a bound).  A stop may start in
+    that changes only at events: a contact begins where x crosses its bound outwards and ends
+    where x is back inside it by a band of 1e-10 m (relative to bounds beyond 1 m), so that a
+    contact whose force fades to nothing while the body rests on the bound does not end and
+    begin again on round-off; at the start the position alone decides, with v breaking the
+    tie on a bound.  A stop may start in
     contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
     the damping part's power is dissipated (logged as ``power_dissipated``).
     """
@@ -73,8 +74,14 @@ class TranslationalHardStop(TwoPortTranslational):
             return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
 
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
-        b.zero_crossing(x - p.upper_bound, "upper bound")
-        b.zero_crossing(x - p.lower_bound, "lower bound")
+        # a contact begins at its bound and ends a band inside it (see _next_region), so that
+        # a body resting on the bound under a vanishing force never sits on an event's zero
+        upper_edge = p.upper_bound - _band_symbol(p.upper_bound)
+        lower_edge = p.lower_bound + _band_symbol(p.lower_bound)
+        b.zero_crossing(ca.if_else(mode == UPPER, x - upper_edge, x - p.upper_bound),
+                        "upper bound")
+        b.zero_crossing(ca.if_else(mode == LOWER, x - lower_edge, x - p.lower_bound),
+                        "lower bound")
         dissipated = b.output("power_dissipated",
                               by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
@@ -97,6 +104,11 @@ def _band(bound):
     return ON_BOUND * max(1.0, abs(bound))
 
 
+def _band_symbol(bound):
+    """_band of a bound given as a symbol."""
+    return ON_BOUND * ca.fmax(1.0, ca.fabs(bound))
+
+
 def _on(x, bound):
     return abs(x - bound) <= _band(bound)
 
@@ -111,24 +123,22 @@ def _initial_region(x, v, upper, lower):
 
 
 def _next_region(x, v, upper, lower, current):
-    """The region after an event: a contact begins when the body is beyond a bound (or on it)
-    and moving outwards, and ends when it is back on the bound or inside and not moving
-    outwards.
+    """The region after an event, with a hysteresis of one band: a contact begins when the body
+    is beyond a bound, or on it and moving outwards, and ends only once the body is back inside
+    the bound by more than the band.
 
-    The velocity condition gives the rule a hysteresis that the event handling needs: the
-    state is made consistent after each mode change, and that projection may move x by a
-    small amount back across the bound that was just crossed; deciding on position alone
-    would then switch the mode straight back, and the same crossing would recur."""
-    if current == UPPER:
-        if v > 0.0 or x > upper + _band(upper) or (v == 0.0 and _on(x, upper)):
-            return UPPER
-        return LOWER if x < lower and v < 0.0 else FREE
-    if current == LOWER:
-        if v < 0.0 or x < lower - _band(lower) or (v == 0.0 and _on(x, lower)):
-            return LOWER
-        return UPPER if x > upper and v > 0.0 else FREE
-    if (x > upper and v >= 0.0) or (_on(x, upper) and v > 0.0):
+    The band keeps a contact whose force decays to nothing while the body rests on the bound
+    (round-off then decides the sign of its velocity and of its penetration) from ending and
+    beginning again at every evaluation; and the state made consistent after a mode change
+    may move x by a small amount back across the bound just crossed without undoing the
+    decision.  Inside the band the contact law still applies: ``no_pull`` gives no force there,
+    ``spring_damper`` at most k times the band."""
+    if current == UPPER and x > upper - _band(upper):
         return UPPER
-    if (x < lower and v <= 0.0) or (_on(x, lower) and v < 0.0):
+    if current == LOWER and x < lower + _band(lower):
+        return LOWER
+    if x > upper or (_on(x, upper) and v > 0.0):
+        return UPPER
+    if x < lower or (_on(x, lower) and v < 0.0):
         return LOWER
     return FREE
