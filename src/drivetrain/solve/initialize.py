@@ -291,24 +291,31 @@ def independent_musts(runtime, t, y, yp, musts):
     A required value is implied when its row (its derivative with respect to y and the
     differential y') is a combination of the equations' rows, the active switched
     constraints' rows and the rows of the required values kept before it."""
-    import scipy.sparse as sp
-
     c = runtime.compiled
-    equations = constraint_rows(runtime, t, y, yp)
-    columns = equations.shape[1]
-    active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
-    switched = _selected_rows(active, len(runtime.switched(t, y, yp)), c.sw_rows, c.sw_cols,
-                              runtime.switched_jacobian(t, y, yp), columns)
+    equations = equations_and_constraints(runtime, t, y, yp)
     musts = np.asarray(musts, dtype=int)
     required = _selected_rows(musts, len(runtime.fixings(t, y, yp)), c.fix_rows, c.fix_cols,
-                              runtime.fixings_jacobian(t, y, yp), columns)
-    independent = independent_rows(sp.vstack([equations, switched]), required)
+                              runtime.fixings_jacobian(t, y, yp), equations.shape[1])
+    independent = independent_rows(equations, required)
     if independent is None:
         raise InitializationError(
             f"at t = {t:g} s the equations are singular even before initial values are applied "
             "(a redundant constraint or a locked set that fixes the same motion twice)")
     return ([int(k) for k, keep in zip(musts, independent) if keep],
             [int(k) for k, keep in zip(musts, independent) if not keep])
+
+
+def equations_and_constraints(runtime, t, y, yp):
+    """The rows of the equations and of the active switched constraints, d/d(y, y'_differential)
+    at a point, as a sparse matrix: with full row rank, a consistent state is determined."""
+    import scipy.sparse as sp
+
+    c = runtime.compiled
+    equations = constraint_rows(runtime, t, y, yp)
+    active = np.flatnonzero(runtime.switched_active(t, y, yp) > 0.5)
+    switched = _selected_rows(active, len(runtime.switched(t, y, yp)), c.sw_rows, c.sw_cols,
+                              runtime.switched_jacobian(t, y, yp), equations.shape[1])
+    return sp.vstack([equations, switched])
 
 
 def independent_rows(base, candidates):

@@ -15,6 +15,7 @@ from .initialize import Problem, RedundantMusts, conflict, forward_substitution,
 MAX_MODE_ITERATIONS = 20
 LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this times the states'
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
+FLIPS = " ⇄ "  # between the values a mode flips between, in an error
 
 
 class ModeState:
@@ -267,10 +268,16 @@ class Runtime:
         return sp.csc_matrix((values, (c.jac_rows, c.jac_cols)), shape=(self.n, self.n))
 
     def decide_modes(self, t, y, yp, recorder, initial=False):
-        """Run every block's transition rule on one consistent state until no mode changes."""
+        """Run every block's transition rule on one consistent state until no mode changes.
+
+        All blocks decide on the same state, then the state is projected onto the new modes
+        and they decide again.  The iteration is bounded: a set of modes seen before in it (a
+        cycle) or MAX_MODE_ITERATIONS rounds end the run with an error that names the blocks,
+        the modes that flip and the quantities they decide on."""
         if not self.deciders:
             return y, yp
-        history = []
+        flips = {}  # (path, mode name): the values it took
+        seen = {tuple(self.m)}
         stored_before = None
         for _ in range(MAX_MODE_ITERATIONS):
             observed = self.observe(t, y, yp)
@@ -288,16 +295,43 @@ class Runtime:
             before = self.m.copy()
             for index, path, name, old, new in changes:
                 self.m[index] = new
-                history.append(path)
+                flips.setdefault((path, name), []).extend([old, new])
+            self.hold_simultaneous_breakaways(t, y, yp, before, observed)
             self.share_redundant_locks(t, y, yp, before)
             self._record_changes(t, before)
+            if tuple(self.m) in seen:
+                break
+            seen.add(tuple(self.m))
             if not initial:  # the stored energy as the new modes count it
                 stored_before = self.observe(t, y, yp)[self.compiled.energy_columns[0]]
             y, yp = self.project(t, y, yp, keep_required=initial)
-        blocks = sorted(set(history))
-        raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
-                           f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
-                           recorder)
+        raise self.failure(self._unsettled(t, y, yp, flips), recorder)
+
+    def _unsettled(self, t, y, yp, flips):
+        """The error text for a mode iteration that does not settle: each block whose modes
+        flip, with the values they flip between and the quantities its rule decides on."""
+        observed = self.observe(t, y, yp)
+        blocks = {}
+        for (path, name), values in flips.items():
+            index = self.mode_index[(path, name)]
+            labels = []
+            for value in values:
+                label = _label(self.compiled, index, value)
+                if label not in labels:
+                    labels.append(label)
+            blocks.setdefault(path, []).append(f"{name} {FLIPS.join(labels)}")
+        parts = []
+        for path, modes in blocks.items():
+            component = self.components[path]
+            quantities = ""
+            if hasattr(component, "mode_quantities"):
+                state = ModeState(self, path, t, observed, False)
+                quantities = " (" + ", ".join(
+                    f"{what} {value:.3g}" + (f" {unit}" if unit else "") for what, value, unit
+                    in component.mode_quantities(state)) + ")"
+            parts.append(f"{path}: {', '.join(modes)}{quantities}")
+        return (f"mode iteration at t = {t:.6g} s did not settle: the modes of these blocks "
+                f"keep flipping: {'; '.join(parts)}")
 
     def _book_projection_loss(self, y, stored_before, observed):
         """Book the stored energy that a projection after a mode change removed as dissipated
@@ -332,7 +366,7 @@ class Runtime:
         they let go (its constraint is tested again at every event), so two clutches in series
         or a clutch parallel to a gear path never make the equations singular."""
         candidates = [(path, comp) for path, comp in self.sharers
-                      if comp.holds_lock(lambda name, p=path: self.m[self.mode_index[(p, name)]])]
+                      if self._holds(comp, path, self.m)]
         if not candidates:
             return
         # a lock that was relieved and now claims the torque itself goes first
@@ -358,6 +392,44 @@ class Runtime:
                 accepted.append(row)
                 rank += 1
                 self._set_modes(path, comp.carry_modes)
+
+    def hold_simultaneous_breakaways(self, t, y, yp, before, observed):
+        """Locks that break away together where their slipping together leaves a motion
+        undetermined (two clutches in series with no inertia between them): only the one that
+        passes the least torque slipping (its kinetic capacity) slips; the others stay locked.
+
+        They are locked again one at a time, the largest kinetic capacity first (on a tie, the
+        one later in the model), until the equations are regular.  This is what a small inertia
+        between them would do: the clutch whose friction is weaker slips, and the others carry
+        its kinetic torque, below their static limits, which the torque had just reached."""
+        released = [(path, comp) for path, comp in self.sharers
+                    if self._holds(comp, path, before) and not self._holds(comp, path, self.m)]
+        if len(released) < 2 or self._regular(t, y, yp):
+            return
+        order = {path: k for k, path in enumerate(self.components)}
+        capacity = {path: comp.slip_capacity(ModeState(self, path, t, observed, False))
+                    for path, comp in released}
+        released.sort(key=lambda item: (-capacity[item[0]], -order[item[0]]))
+        decided = self.m.copy()
+        for path, _ in released[:-1]:
+            for (owner, _), index in self.mode_index.items():
+                if owner == path:
+                    self.m[index] = before[index]
+            if self._regular(t, y, yp):
+                return
+        self.m[:] = decided  # not what over-determined them: the projection reports it
+
+    def _regular(self, t, y, yp):
+        """Whether the equations and the active switched constraints have full row rank."""
+        import scipy.sparse as sp
+
+        from .initialize import equations_and_constraints, independent_rows
+
+        rows = equations_and_constraints(self, t, y, yp)
+        return independent_rows(rows, sp.csr_matrix((0, rows.shape[1]))) is not None
+
+    def _holds(self, component, path, modes):
+        return component.holds_lock(lambda name: modes[self.mode_index[(path, name)]])
 
     def _carried(self, item, modes):
         return self._in_modes(item, modes, item[1].carry_modes)

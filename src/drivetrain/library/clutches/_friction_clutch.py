@@ -167,6 +167,19 @@ class FrictionClutchBase(Component):
     def holds_lock(self, mode):
         return mode("state") in (LOCKED, SHARED)
 
+    def slip_capacity(self, state):
+        """The torque it passes while slipping, its kinetic friction: of locks that break away
+        together, the one with the least slips (Runtime.hold_simultaneous_breakaways)."""
+        return state["tau_k"]
+
+    def mode_quantities(self, state):
+        """(what, value, unit) of the quantities its state machine decides on."""
+        domain = self.ports[0].domain
+        return [("slip", state[self.across], domain.across_unit),
+                ("torque" if self.through != "f" else "force", state[self.through],
+                 domain.through_unit),
+                ("engagement", state["engagement"], "")]
+
     def transition(self, state):
         mode = int(state.mode("state"))
         if mode == SHARED:
@@ -208,9 +221,11 @@ class FrictionClutchBase(Component):
     def _when_locked(self, state):
         t = state[self.through]
         if self.is_one_way():
-            # the one-way part holds any torque that would make the follower lag (t >= its
-            # friction limit); it lets go when the torque pushes the follower forward
-            if t < state["tau_minus"]:
+            # the one-way part holds any torque that would make the follower lag (t above its
+            # release limit); it lets go when the torque pushes the follower forward, reaching
+            # the limit included: an event located exactly on the limit (a torque ramp, where
+            # regula falsi is exact) must release, as the event function stays at zero after it
+            if t <= state["tau_minus"]:
                 return {"state": FORWARD, "breakaway": 1}
             return None
         if state["tau_minus"] < t < state["tau_plus"]:

@@ -113,6 +113,11 @@ class RotationalHardStop(TwoPortRotational):
                                 self.values["upper_bound"], self.values["lower_bound"])
         return {"mode": region} if region != current else None
 
+    def mode_quantities(self, state):
+        """(what, value, unit) of the quantities its contact region is decided on."""
+        return [("angle", state["phi"], "rad"), ("velocity", state["w"], "rad/s"),
+                ("contact torque", state["t"], "N*m")]
+
 
 def contact_region(phi, w, current, upper, lower):
     """The contact region for angle phi and relative velocity w, given the current one.

@@ -99,6 +99,11 @@ class TranslationalHardStop(TwoPortTranslational):
             new = _next_region(x, v, upper, lower, current)
         return {"mode": new} if new != current else None
 
+    def mode_quantities(self, state):
+        """(what, value, unit) of the quantities its contact region is decided on."""
+        return [("position", state["x"], "m"), ("velocity", state["v"], "m/s"),
+                ("contact force", state["f"], "N")]
+
 
 def _band(bound):
     return ON_BOUND * max(1.0, abs(bound))
