@@ -24,11 +24,12 @@ class TranslationalHardStop(TwoPortTranslational):
 
     f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
     region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
-    that changes only at events: a contact begins where x crosses its bound outwards and ends
-    where x is back inside it by a band of 1e-10 m (relative to bounds beyond 1 m), so that a
-    contact whose force fades to nothing while the body rests on the bound does not end and
-    begin again on round-off; at the start the position alone decides, with v breaking the
-    tie on a bound.  A stop may start in
+    that changes only at events: a contact begins where x crosses its bound outwards by a band
+    of 1e-10 m (relative to bounds beyond 1 m) and ends where x is back inside it by the band,
+    so that a contact whose force fades to nothing while the body rests on the bound does not
+    end and begin again on round-off, and a body that starts at rest on a bound still meets
+    it; at the start the position alone decides, with v breaking the tie on a bound.  A stop
+    may start in
     contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
     the damping part's power is dissipated (logged as ``power_dissipated``).
     """
@@ -74,14 +75,14 @@ class TranslationalHardStop(TwoPortTranslational):
             return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
 
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
-        # a contact begins at its bound and ends a band inside it (see _next_region), so that
-        # a body resting on the bound under a vanishing force never sits on an event's zero
-        upper_edge = p.upper_bound - _band_symbol(p.upper_bound)
-        lower_edge = p.lower_bound + _band_symbol(p.lower_bound)
-        b.zero_crossing(ca.if_else(mode == UPPER, x - upper_edge, x - p.upper_bound),
-                        "upper bound")
-        b.zero_crossing(ca.if_else(mode == LOWER, x - lower_edge, x - p.lower_bound),
-                        "lower bound")
+        # a contact begins a band beyond its bound and ends a band inside it (see
+        # _next_region), so that a body resting on the bound, under a vanishing force or at
+        # rest there at the start, never sits on an event function's zero
+        upper_band, lower_band = _band_symbol(p.upper_bound), _band_symbol(p.lower_bound)
+        b.zero_crossing(ca.if_else(mode == UPPER, x - (p.upper_bound - upper_band),
+                                   x - (p.upper_bound + upper_band)), "upper bound")
+        b.zero_crossing(ca.if_else(mode == LOWER, x - (p.lower_bound + lower_band),
+                                   x - (p.lower_bound - lower_band)), "lower bound")
         dissipated = b.output("power_dissipated",
                               by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
@@ -128,9 +129,9 @@ def _initial_region(x, v, upper, lower):
 
 
 def _next_region(x, v, upper, lower, current):
-    """The region after an event, with a hysteresis of one band: a contact begins when the body
-    is beyond a bound, or on it and moving outwards, and ends only once the body is back inside
-    the bound by more than the band.
+    """The region after an event, with a hysteresis: a contact begins when the body is beyond a
+    bound (its event is a band beyond), or on it and moving outwards, and ends only once the
+    body is back inside the bound by more than the band.
 
     The band keeps a contact whose force decays to nothing while the body rests on the bound
     (round-off then decides the sign of its velocity and of its penetration) from ending and
