@@ -314,3 +314,34 @@ def test_a_mode_iteration_that_does_not_settle_names_blocks_modes_and_quantities
     assert "stop: mode free \u21c4 upper contact" in message
     assert "position" in message and "contact force" in message and " N" in message
     assert "energy" not in message and "der(" not in message
+
+
+# ---- the Ravigneaux transmission with its elements swapped at the same instant --------------
+@both_solvers
+def test_ravigneaux_shifts_with_the_elements_swapped_at_the_same_instant(solver):
+    """The bundled four-speed example with every shift's oncoming element applied at the very
+    instant the off-going one opens (the example staggers them by 10 ms): each shift is one
+    release and one slip that ends in a lock, and every gear ends at the speed its ratio gives
+    the 200 rad/s input: 200 / 3, 200 / (5/3), 200 and 200 * 3/2 rad/s."""
+    from importlib import resources
+
+    path = resources.files("drivetrain") / "examples" / "sdl_Ravigneaux_4_speed.yaml"
+    model = dt.load(str(path))
+    model.set("p_brake_sl.time", [0, 0.75, 1.5, 2.25])
+    model.set("p_direct.step_time", 1.5)
+    settings = VARIABLE if solver == "variable" else dict(solver="fixed")
+    result = model.simulate(**settings)
+    shifts = [(e.block, e.change) for e in result.events if e.time > 0.01]
+    assert shifts == [("brake_c", "state locked -> reverse"),
+                      ("brake_sl", "state forward -> locked"),
+                      ("brake_sl", "state locked -> reverse"),
+                      ("direct", "state reverse -> locked"),
+                      ("forward", "state locked -> forward"),
+                      ("brake_sl", "state reverse -> locked")]
+    assert [e.time for e in result.events if e.time > 0.01][::2] == pytest.approx(
+        [0.75, 1.5, 2.25], abs=1e-9)
+    for end, ratio in ((0.75, 3.0), (1.5, 5.0 / 3.0), (2.25, 1.0), (3.0, 2.0 / 3.0)):
+        index = np.searchsorted(result.time, end - 1e-9)
+        assert result["vehicle.w"][index] == pytest.approx(200.0 / ratio, rel=2e-3)
+    assert result["vehicle.w"][-1] == pytest.approx(300.0, rel=1e-6)
+    assert result.energy_balance()["relative_closure"] < (1e-5 if solver == "variable" else 1e-3)
