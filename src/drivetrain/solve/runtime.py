@@ -271,13 +271,12 @@ class Runtime:
         """Run every block's transition rule on one consistent state until no mode changes.
 
         All blocks decide on the same state, then the state is projected onto the new modes
-        and they decide again.  The iteration is bounded: a set of modes seen before in it (a
-        cycle) or MAX_MODE_ITERATIONS rounds end the run with an error that names the blocks,
-        the modes that flip and the quantities they decide on."""
+        and they decide again.  The iteration is bounded: after MAX_MODE_ITERATIONS rounds
+        the run ends with an error that names the blocks, the modes that flip and the
+        quantities they decide on."""
         if not self.deciders:
             return y, yp
-        flips = {}  # (path, mode name): the values it took
-        seen = {tuple(self.m)}
+        flips = {}  # mode index: the values it took
         stored_before = None
         for _ in range(MAX_MODE_ITERATIONS):
             observed = self.observe(t, y, yp)
@@ -295,13 +294,11 @@ class Runtime:
             before = self.m.copy()
             for index, path, name, old, new in changes:
                 self.m[index] = new
-                flips.setdefault((path, name), []).extend([old, new])
             self.hold_simultaneous_breakaways(t, y, yp, before, observed)
             self.share_redundant_locks(t, y, yp, before)
             self._record_changes(t, before)
-            if tuple(self.m) in seen:
-                break
-            seen.add(tuple(self.m))
+            for index in np.flatnonzero(self.m != before):
+                flips.setdefault(index, []).extend([before[index], self.m[index]])
             if not initial:  # the stored energy as the new modes count it
                 stored_before = self.observe(t, y, yp)[self.compiled.energy_columns[0]]
             y, yp = self.project(t, y, yp, keep_required=initial)
@@ -312,24 +309,22 @@ class Runtime:
         flip, with the values they flip between and the quantities its rule decides on."""
         observed = self.observe(t, y, yp)
         blocks = {}
-        for (path, name), values in flips.items():
-            index = self.mode_index[(path, name)]
-            labels = []
-            for value in values:
-                label = _label(self.compiled, index, value)
-                if label not in labels:
-                    labels.append(label)
-            blocks.setdefault(path, []).append(f"{name} {FLIPS.join(labels)}")
+        for index, values in flips.items():
+            path, name, _, log, labels = self.compiled.modes[index]
+            modes = blocks.setdefault(path, [])
+            if log or labels:  # an internal flag is not named
+                shown = list(dict.fromkeys(_label(self.compiled, index, v) for v in values))
+                modes.append(f"{name} {FLIPS.join(shown)}")
         parts = []
         for path, modes in blocks.items():
             component = self.components[path]
-            quantities = ""
+            text = path + (": " + ", ".join(modes) if modes else "")
             if hasattr(component, "mode_quantities"):
                 state = ModeState(self, path, t, observed, False)
-                quantities = " (" + ", ".join(
+                text += " (" + ", ".join(
                     f"{what} {value:.3g}" + (f" {unit}" if unit else "") for what, value, unit
                     in component.mode_quantities(state)) + ")"
-            parts.append(f"{path}: {', '.join(modes)}{quantities}")
+            parts.append(text)
         return (f"mode iteration at t = {t:.6g} s did not settle: the modes of these blocks "
                 f"keep flipping: {'; '.join(parts)}")
 
