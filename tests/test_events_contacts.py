@@ -136,9 +136,9 @@ def test_a_contact_whose_force_fades_to_zero_does_not_chatter(solver, law):
     settings = dict(SOLVERS[solver], local_solver="backward_euler") if solver == "fixed" \
         else VARIABLE
     result = pressed_then_relieved(law).simulate(stop_time=2.0, **settings)
-    # the mass starts at rest on the bound: the push makes the contact at once (a body at rest
-    # on its bound at the start used to pass through the stop) and the contact force follows
-    # the push, 10 (1 - t) N (quasi-static: the lag d/k * 10 N/s is 2 mN)
+    # the mass starts at rest on the bound: in contact from the start (a body at rest on its
+    # bound at the start used to pass through the stop), and the contact force follows the
+    # push, 10 (1 - t) N (quasi-static: the lag d/k * 10 N/s is 2 mN)
     held = (result.time > 0.01) & (result.time < 0.99)
     assert np.allclose(result["stop.f"][held], 10.0 * (1 - result.time[held]), atol=5e-3)
     assert np.all(result["m.x"] > -2e-5)
@@ -154,7 +154,7 @@ def test_a_contact_whose_force_fades_to_zero_does_not_chatter(solver, law):
     else:
         assert changes(result) == [("stop", "mode free -> upper contact")]
         assert np.max(np.abs(result["stop.f"][result.time > 1.01])) < 1e-6
-    assert result.events[0].time < 1e-3
+    assert result.events[0].time == 0.0
 
 
 # ---- two locked clutches in series reaching their limits together ---------------------------
