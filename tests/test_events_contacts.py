@@ -206,6 +206,30 @@ def test_series_clutches_breaking_away_together_keep_one_slipping(solver, kineti
     assert result.energy_balance()["relative_closure"] < closure
 
 
+@both_solvers
+def test_three_clutches_in_series_breaking_away_together(solver):
+    """c1, c2, c3 in series (kinetic 2, 2.5 and 1.5 N*m, limits +-3 N*m): only c3 slips, and
+    all three then pass its 1.5 N*m; J2 gains 1.5 N*m * 0.4 s after 0.9 rad/s at 0.6 s."""
+    model = dt.Model("three")
+    model.add("J1", "Inertia", inertia=1.0)
+    model.add("J2", "Inertia", inertia=1.0)
+    torque_on(model, "J1.I", "Ramp", slope=10.0)
+    previous = "J1.I"
+    for name, tk in (("c1", 2.0), ("c2", 2.5), ("c3", 1.5)):
+        model.add(name, "FundamentalFrictionClutch", initial_state="locked")
+        for port, suffix, value in (("tK", "k", tk), ("t+", "p", 3.0), ("t-", "m", -3.0)):
+            model.add(f"{name}_{suffix}", "Constant", value=value, unit="N*m")
+            model.connect(f"{name}_{suffix}.out", f"{name}.{port}")
+        model.connect(previous, f"{name}.B")
+        previous = f"{name}.F"
+    model.connect(previous, "J2.I")
+    result = model.simulate(stop_time=1.0, **SOLVERS[solver])
+    assert changes(result) == [("c3", "state locked -> reverse")]
+    for name in ("c1", "c2", "c3"):
+        assert result[f"{name}.t"][-1] == pytest.approx(1.5, rel=1e-6)
+    assert result["J2.w"][-1] == pytest.approx(0.9 + 1.5 * 0.4, abs=1e-6)
+
+
 def test_series_tie_goes_to_the_first_block_in_the_model_not_the_first_name():
     result = series_clutches((2.0, 2.0), names=("z_first", "a_second")).simulate(stop_time=1.0)
     assert changes(result) == [("z_first", "state locked -> reverse")]
