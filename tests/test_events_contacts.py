@@ -113,14 +113,18 @@ def test_stops_closing_at_the_same_instant(solver):
     assert result.energy_balance()["relative_closure"] < closure
 
 
+GAP_TO_STOP = 1e-6  # m
+
+
 def pressed_then_relieved(law):
-    """A 10 g mass pressed on a stop at its bound by a force falling from 10 N to zero at 1 s,
-    then none: the contact force fades to zero while the mass rests on the bound."""
+    """A 10 g mass, 1 um from its stop, pushed by a force falling from 10 N to zero at 1 s, then
+    none: the contact force fades to zero while the mass rests on the bound."""
     model = dt.Model("relieved")
     model.add("wall", "MechanicalTranslationalReference")
     model.add("m", "Mass", mass=M)
     model.add("stop", "TranslationalHardStop", upper_bound=0.0, lower_bound=-1.0,
-              contact_stiffness=K_CONTACT, contact_damping=200.0, contact_law=law)
+              contact_stiffness=K_CONTACT, contact_damping=200.0, contact_law=law,
+              initial_relative_position=-GAP_TO_STOP)
     model.add("F", "IdealForceSource")
     model.add("push", "TimeTable", time=[0.0, 1.0, 2.0], values=[10.0, 0.0, 0.0], unit="N")
     model.connect("push.out", "F.S")
@@ -136,12 +140,11 @@ def test_a_contact_whose_force_fades_to_zero_does_not_chatter(solver, law):
     settings = dict(SOLVERS[solver], local_solver="backward_euler") if solver == "fixed" \
         else VARIABLE
     result = pressed_then_relieved(law).simulate(stop_time=2.0, **settings)
-    # the mass starts at rest on the bound: in contact from the start (a body at rest on its
-    # bound at the start used to pass through the stop), and the contact force follows the
-    # push, 10 (1 - t) N (quasi-static: the lag d/k * 10 N/s is 2 mN)
+    # the mass meets the stop after crossing the gap at 1000 m/s^2, sqrt(2 gap / a), then the
+    # contact force follows the push, 10 (1 - t) N (quasi-static: the lag d/k * 10 N/s, 2 mN)
     held = (result.time > 0.01) & (result.time < 0.99)
     assert np.allclose(result["stop.f"][held], 10.0 * (1 - result.time[held]), atol=5e-3)
-    assert np.all(result["m.x"] > -2e-5)
+    assert np.all(result["m.x"] > -GAP_TO_STOP - 2e-5)
     # the force fades to zero at 1 s: no_pull lets the mass go (it was receding at the rate the
     # penetration shrank, 10 N/s / K = 10 um/s, and keeps that speed); spring_damper keeps it on
     # the bound, where the force is zero but for round-off.  Either way: no chatter
@@ -154,7 +157,9 @@ def test_a_contact_whose_force_fades_to_zero_does_not_chatter(solver, law):
     else:
         assert changes(result) == [("stop", "mode free -> upper contact")]
         assert np.max(np.abs(result["stop.f"][result.time > 1.01])) < 1e-6
-    assert result.events[0].time == 0.0
+    meet = math.sqrt(2 * GAP_TO_STOP / (10.0 / M))
+    step = settings.get("fixed_step", 0.0)
+    assert result.events[0].time == pytest.approx(meet, rel=1e-3, abs=step)
 
 
 # ---- two locked clutches in series reaching their limits together ---------------------------
@@ -369,3 +374,32 @@ def test_ravigneaux_shifts_with_the_elements_swapped_at_the_same_instant(solver)
         assert result["vehicle.w"][index] == pytest.approx(200.0 / ratio, rel=2e-3)
     assert result["vehicle.w"][-1] == pytest.approx(300.0, rel=1e-6)
     assert result.energy_balance()["relative_closure"] < (1e-5 if solver == "variable" else 1e-3)
+
+
+# ---- a synchronizer holding its shift force -----------------------------------------------
+@pytest.mark.parametrize("solver", ["variable", "fixed"])
+def test_synchronizer_holding_its_shift_force_does_not_chatter(solver):
+    """A Synchronizer (the block's defaults) pushed by 1000 N from 0.01 s, and the force held:
+    the cone stop's contact force fades toward zero once the dog teeth carry the shift, which
+    used to end the run ("mode iteration did not settle", the cone stop flipping between
+    contact and free).  Now one contact, one dog engagement, and nothing more."""
+    model = dt.Model("sync")
+    model.add("c", "Synchronizer")
+    model.add("J1", "Inertia", inertia=0.1, initial_velocity=10.0)
+    model.add("J2", "Inertia", inertia=0.2)
+    model.add("F", "IdealForceSource")
+    model.add("ground", "MechanicalTranslationalReference")
+    model.add("push", "Step", step_time=0.01, final_value=1000.0, unit="N")
+    model.connect("J1.I", "c.R")
+    model.connect("J2.I", "c.H")
+    model.connect("push.out", "F.S")
+    model.connect("F.R", "c.S")
+    model.connect("F.C", "ground.V")
+    settings = VARIABLE if solver == "variable" else dict(solver="fixed", fixed_step=1e-4)
+    result = model.simulate(stop_time=0.5, **settings)
+    assert [change for change in changes(result) if change[0] == "c.cone_stop"] == [
+        ("c.cone_stop", "mode free -> upper contact")]
+    assert len(result.events) == 6
+    # the dog locks the two inertias together: momentum 10 * 0.1 shared by 0.3 kg*m^2
+    assert result["J1.w"][-1] == pytest.approx(10.0 / 3.0, rel=2e-3)
+    assert result["J2.w"][-1] == pytest.approx(10.0 / 3.0, rel=2e-3)

@@ -412,7 +412,7 @@ class Runtime:
                     self.m[index] = before[index]
             if self._regular(t, y, yp):
                 return
-        self.m[:] = decided  # not what over-determined them: the projection reports it
+        self.m[:] = decided  # the break-aways are not the cause: the projection reports it
 
     def _regular(self, t, y, yp):
         """Whether the equations and the active switched constraints have full row rank."""

@@ -3,8 +3,8 @@
 import casadi as ca
 
 from drivetrain.core import Choice, Param, TwoPortRotational, rules
-from drivetrain.library.foundation._contact import (
-    FREE, LOWER, REGION_LABELS, UPPER, contact_law)
+
+FREE, UPPER, LOWER = 0, 1, -1
 BAND = 1e-9   # half-width (rad, relative to the bound when |bound| > 1) of the band at a bound
 SLOW = 1e-9   # rad/s: in the band, a |w| below this keeps the current region
 
@@ -70,12 +70,29 @@ class RotationalHardStop(TwoPortRotational):
         return super().signature() + (("initial_region", self.initial_region()),)
 
     def relation(self, b, w, t, phi):
-        k = b.p.contact_stiffness
+        k, d = b.p.contact_stiffness, b.p.contact_damping
         upper, lower = b.p.upper_bound, b.p.lower_bound
-        mode = b.mode("mode", initial=self.initial_region(), labels=REGION_LABELS)
+        mode = b.mode("mode", initial=self.initial_region(),
+                      labels={FREE: "free", UPPER: "upper contact", LOWER: "lower contact"})
         in_upper = mode == UPPER
         in_lower = mode == LOWER
-        penetration, damping = contact_law(b, mode, phi, w, t, "torque", "N*m")
+        penetration = ca.if_else(in_upper, phi - upper, ca.if_else(in_lower, phi - lower, 0.0))
+        if b.option("contact_law") == "no_pull":
+            # a penetration of the wrong sign (round-off right at a bound) gives no torque
+            penetration = ca.if_else(in_upper, ca.fmax(penetration, 0.0),
+                                     ca.fmin(penetration, 0.0))
+        # the spring and damping parts are unknowns of their own, and the stiffness enters
+        # only a row scaled by 1/(1 + k): no Jacobian entry grows with a stiff contact, which
+        # keeps the consistent-state solve at events well conditioned
+        spring = b.variable("spring_torque", "N*m", log=False)
+        damping = b.variable("damping_torque", "N*m", log=False)
+        b.equation((spring - k * penetration) / (1.0 + k))
+        if b.option("contact_law") == "spring_damper":
+            b.equation(damping - ca.if_else(in_upper + in_lower, d * w, 0.0))
+        else:
+            limit = ca.fabs(spring)
+            b.equation(damping - ca.fmin(ca.fmax(d * w, -limit), limit))
+        b.equation(t - (spring + damping))
         dissipated = b.output("power_dissipated", damping * w, "W")
         b.energy(stored=0.5 * k * penetration * penetration, dissipated=dissipated)
         b.zero_crossing(phi - upper, "upper bound")

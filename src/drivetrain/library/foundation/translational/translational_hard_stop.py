@@ -3,8 +3,8 @@
 import casadi as ca
 
 from drivetrain.core import Choice, Param, TwoPortTranslational, rules
-from drivetrain.library.foundation._contact import (
-    FREE, LOWER, REGION_LABELS, UPPER, contact_law)
+
+FREE, UPPER, LOWER = 0, 1, -1
 ON_BOUND = 1e-10  # m (relative to the bound when larger than 1 m): "on the bound"
 
 
@@ -27,9 +27,8 @@ class TranslationalHardStop(TwoPortTranslational):
     that changes only at events: a contact begins where x crosses its bound outwards and ends
     where x is back inside it by a band of 1e-10 m (relative to bounds beyond 1 m), so that a
     contact whose force fades to nothing while the body rests on the bound does not end and
-    begin again on round-off.  At the start the position decides; a body on a bound is in
-    contact unless it moves inwards (so that one at rest there meets the stop as soon as it is
-    pushed, with no event function starting at zero).  A stop may start in
+    begin again on round-off.  At the start the position decides, with v breaking the tie on a
+    bound.  A stop may start in
     contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
     the damping part's power is dissipated (logged as ``power_dissipated``).
     """
@@ -55,8 +54,26 @@ class TranslationalHardStop(TwoPortTranslational):
 
     def relation(self, b, v, f, x):
         p = b.p
-        mode = b.mode("mode", initial=FREE, labels=REGION_LABELS)
-        penetration, damping = contact_law(b, mode, x, v, f, "force", "N")
+        k, d = p.contact_stiffness, p.contact_damping
+        mode = b.mode("mode", initial=FREE,
+                      labels={FREE: "free", UPPER: "upper contact", LOWER: "lower contact"})
+        pen_upper = x - p.upper_bound
+        pen_lower = x - p.lower_bound
+        if b.option("contact_law") == "no_pull":
+            # only the penetrating side counts, and damping is capped by the spring part
+            pen_upper = ca.fmax(pen_upper, 0.0)
+            pen_lower = ca.fmin(pen_lower, 0.0)
+            spring_upper, spring_lower = k * pen_upper, k * pen_lower
+            damping_upper = ca.fmin(ca.fmax(d * v, -spring_upper), spring_upper)
+            damping_lower = ca.fmin(ca.fmax(d * v, spring_lower), -spring_lower)
+        else:
+            spring_upper, spring_lower = k * pen_upper, k * pen_lower
+            damping_upper = damping_lower = d * v
+
+        def by_region(upper, lower):
+            return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
+
+        b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
         # a contact begins at its bound and ends a band inside it (see _next_region), so that
         # a body resting on the bound under a vanishing force never sits on an event's zero
         upper_edge = p.upper_bound - _band_symbol(p.upper_bound)
@@ -65,8 +82,10 @@ class TranslationalHardStop(TwoPortTranslational):
                         "upper bound")
         b.zero_crossing(ca.if_else(mode == LOWER, x - lower_edge, x - p.lower_bound),
                         "lower bound")
-        dissipated = b.output("power_dissipated", damping * v, "W")
-        b.energy(stored=0.5 * p.contact_stiffness * penetration * penetration,
+        dissipated = b.output("power_dissipated",
+                              by_region(damping_upper * v, damping_lower * v), "W")
+        b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
+                                  0.5 * k * pen_lower * pen_lower),
                  dissipated=dissipated)
 
     def transition(self, state):
@@ -100,10 +119,10 @@ def _on(x, bound):
 
 
 def _initial_region(x, v, upper, lower):
-    """At the start the position decides; on a bound, a body in contact unless moving inwards."""
-    if x > upper or (_on(x, upper) and v >= 0.0):
+    """At the start the position decides; on a bound, the direction of motion does."""
+    if x > upper or (_on(x, upper) and v > 0.0):
         return UPPER
-    if x < lower or (_on(x, lower) and v <= 0.0):
+    if x < lower or (_on(x, lower) and v < 0.0):
         return LOWER
     return FREE
 
