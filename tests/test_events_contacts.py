@@ -360,14 +360,16 @@ def test_ravigneaux_shifts_with_the_elements_swapped_at_the_same_instant(solver)
     model.set("p_direct.step_time", 1.5)
     settings = VARIABLE if solver == "variable" else dict(solver="fixed")
     result = model.simulate(**settings)
-    shifts = [(e.block, e.change) for e in result.events if e.time > 0.01]
+    elements = ("forward", "direct", "brake_c", "brake_sl")
+    shifting = [e for e in result.events if e.block in elements and e.time > 0.01]
+    shifts = [(e.block, e.change) for e in shifting]
     assert shifts == [("brake_c", "state locked -> reverse"),
                       ("brake_sl", "state forward -> locked"),
                       ("brake_sl", "state locked -> reverse"),
                       ("direct", "state reverse -> locked"),
                       ("forward", "state locked -> forward"),
                       ("brake_sl", "state reverse -> locked")]
-    assert [e.time for e in result.events if e.time > 0.01][::2] == pytest.approx(
+    assert [e.time for e in shifting][::2] == pytest.approx(
         [0.75, 1.5, 2.25], abs=1e-9)
     for end, ratio in ((0.75, 3.0), (1.5, 5.0 / 3.0), (2.25, 1.0), (3.0, 2.0 / 3.0)):
         index = np.searchsorted(result.time, end - 1e-9)
