@@ -384,7 +384,7 @@ def test_synchronizer_holding_its_shift_force_does_not_chatter(solver):
     """A Synchronizer (the block's defaults) pushed by 1000 N from 0.01 s, and the force held:
     the cone stop's contact force fades toward zero once the dog teeth carry the shift, which
     used to end the run ("mode iteration did not settle", the cone stop flipping between
-    contact and free).  Now one contact, one dog engagement, and nothing more."""
+    contact and free).  Now one contact, one dog engagement, and no flipping."""
     model = dt.Model("sync")
     model.add("c", "Synchronizer")
     model.add("J1", "Inertia", inertia=0.1, initial_velocity=10.0)
@@ -399,9 +399,17 @@ def test_synchronizer_holding_its_shift_force_does_not_chatter(solver):
     model.connect("F.C", "ground.V")
     settings = VARIABLE if solver == "variable" else dict(solver="fixed", fixed_step=1e-4)
     result = model.simulate(stop_time=0.5, **settings)
-    assert [change for change in changes(result) if change[0] == "c.cone_stop"] == [
-        ("c.cone_stop", "mode free -> upper contact")]
-    assert len(result.events) == 6
+    assert changes(result, "c.cone_stop") == [("c.cone_stop", "mode free -> upper contact")]
+    assert changes(result, "c.dog") == [("c.dog", "state initial unlocked -> forward"),
+                                        ("c.dog", "stop free -> front stop"),
+                                        ("c.dog", "state forward -> locked")]
+    # the cone slips, is locked by the dog's lock, and may let go once its normal force is
+    # gone (the direction of a slip that is zero is round-off's)
+    cone = changes(result, "c.cone")
+    assert cone[:2] == [("c.cone", "state initial unlocked -> forward"),
+                        ("c.cone", "state forward -> locked by others")]
+    assert cone[2:] in ([], [("c.cone", "state locked by others -> forward")],
+                        [("c.cone", "state locked by others -> reverse")])
     # the dog locks the two inertias together: momentum 10 * 0.1 shared by 0.3 kg*m^2
     assert result["J1.w"][-1] == pytest.approx(10.0 / 3.0, rel=2e-3)
     assert result["J2.w"][-1] == pytest.approx(10.0 / 3.0, rel=2e-3)

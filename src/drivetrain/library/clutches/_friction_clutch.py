@@ -197,6 +197,9 @@ class FrictionClutchBase(Component):
         # first (one of them may then let go in its own free direction).  A bidirectional lock
         # whose slip they drive (both sides' motions prescribed) no clutch can hold
         a = state["a"]
+        if not self._engaged(state):
+            # no longer engaged (its normal force gone), it holds nothing: it slips with them
+            return {"state": _sign(state[self.across], a), "breakaway": 1}
         if abs(a) <= ROUND_OFF_ACCELERATION + SHARED_ROUND_OFF * state["a_scale"]:
             return None
         if self.is_one_way():

@@ -3,8 +3,8 @@
 import casadi as ca
 
 from drivetrain.core import Choice, Param, TwoPortTranslational, rules
-
-FREE, UPPER, LOWER = 0, 1, -1
+from drivetrain.library.foundation.rotational.rotational_hard_stop import (
+    BAND, FREE, LOWER, UPPER, contact_region)
 ON_BOUND = 1e-10  # m (relative to the bound when larger than 1 m): "on the bound"
 
 
@@ -24,11 +24,13 @@ class TranslationalHardStop(TwoPortTranslational):
 
     f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
     region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
-    that changes only at events: a contact begins where x crosses its bound outwards and ends
-    where x is back inside it by a band of 1e-10 m (relative to bounds beyond 1 m), so that a
-    contact whose force fades to nothing while the body rests on the bound does not end and
-    begin again on round-off.  At the start the position decides, with v breaking the tie on a
-    bound.  A stop may start in
+    that changes only at events, decided as the Rotational Hard Stop decides them: beyond a
+    bound by more than a band of 1e-9 m (relative to bounds beyond 1 m), contact; within the
+    band the direction of v decides (outwards: contact, inwards: free), and a |v| below 1e-9
+    m/s keeps the current region, so that a contact whose force fades to nothing while the
+    body rests on the bound does not end and begin again on round-off.  Zero crossings at the
+    bounds and at the band's edges stop the integrator; at the start the position decides,
+    with v breaking the tie on a bound.  A stop may start in
     contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
     the damping part's power is dissipated (logged as ``power_dissipated``).
     """
@@ -74,14 +76,17 @@ class TranslationalHardStop(TwoPortTranslational):
             return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
 
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
-        # a contact begins at its bound and ends a band inside it (see _next_region), so that
-        # a body resting on the bound under a vanishing force never sits on an event's zero
-        upper_edge = p.upper_bound - _band_symbol(p.upper_bound)
-        lower_edge = p.lower_bound + _band_symbol(p.lower_bound)
-        b.zero_crossing(ca.if_else(mode == UPPER, x - upper_edge, x - p.upper_bound),
-                        "upper bound")
-        b.zero_crossing(ca.if_else(mode == LOWER, x - lower_edge, x - p.lower_bound),
-                        "lower bound")
+        b.zero_crossing(x - p.upper_bound, "upper bound")
+        b.zero_crossing(x - p.lower_bound, "lower bound")
+        # the edges of the band around each bound in which the direction of v decides (see
+        # contact_region): they catch a body that crosses a bound too slowly for its
+        # direction to tell, or that starts at rest on it
+        band_upper = BAND * ca.fmax(1.0, ca.fabs(p.upper_bound))
+        band_lower = BAND * ca.fmax(1.0, ca.fabs(p.lower_bound))
+        b.zero_crossing(ca.if_else(mode == UPPER, x - (p.upper_bound - band_upper),
+                                   x - (p.upper_bound + band_upper)), "upper bound band")
+        b.zero_crossing(ca.if_else(mode == LOWER, x - (p.lower_bound + band_lower),
+                                   x - (p.lower_bound - band_lower)), "lower bound band")
         dissipated = b.output("power_dissipated",
                               by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
@@ -93,10 +98,10 @@ class TranslationalHardStop(TwoPortTranslational):
         upper = self.values["upper_bound"]
         lower = self.values["lower_bound"]
         current = int(state.mode("mode"))
-        if state.initial and current == FREE:  # once in contact, the hysteresis holds
+        if state.initial and current == FREE:  # once in contact, the band's rule holds
             new = _initial_region(x, v, upper, lower)
         else:
-            new = _next_region(x, v, upper, lower, current)
+            new = contact_region(x, v, current, upper, lower)
         return {"mode": new} if new != current else None
 
     def mode_quantities(self, state):
@@ -109,39 +114,12 @@ def _band(bound):
     return ON_BOUND * max(1.0, abs(bound))
 
 
-def _band_symbol(bound):
-    """_band of a bound given as a symbol."""
-    return ON_BOUND * ca.fmax(1.0, ca.fabs(bound))
-
-
 def _on(x, bound):
     return abs(x - bound) <= _band(bound)
 
 
 def _initial_region(x, v, upper, lower):
     """At the start the position decides; on a bound, the direction of motion does."""
-    if x > upper or (_on(x, upper) and v > 0.0):
-        return UPPER
-    if x < lower or (_on(x, lower) and v < 0.0):
-        return LOWER
-    return FREE
-
-
-def _next_region(x, v, upper, lower, current):
-    """The region after an event, with a hysteresis: a contact begins when the body is beyond a
-    bound, or on it and moving outwards, and ends only once the body is back inside the bound
-    by more than the band.
-
-    The band keeps a contact whose force decays to nothing while the body rests on the bound
-    (round-off then decides the sign of its velocity and of its penetration) from ending and
-    beginning again at every evaluation; and the state made consistent after a mode change
-    may move x by a small amount back across the bound just crossed without undoing the
-    decision.  Inside the band the contact law still applies: ``no_pull`` gives no force there,
-    ``spring_damper`` at most k times the band."""
-    if current == UPPER and x > upper - _band(upper):
-        return UPPER
-    if current == LOWER and x < lower + _band(lower):
-        return LOWER
     if x > upper or (_on(x, upper) and v > 0.0):
         return UPPER
     if x < lower or (_on(x, lower) and v < 0.0):
