@@ -3,8 +3,9 @@
 import casadi as ca
 
 from drivetrain.core import Choice, Param, TwoPortTranslational, rules
-from drivetrain.library.foundation.rotational.rotational_hard_stop import (
-    BAND, FREE, LOWER, UPPER, contact_region)
+
+FREE, UPPER, LOWER = 0, 1, -1
+SLOW = 1e-9  # m/s: on a bound, a speed below this is round-off
 ON_BOUND = 1e-10  # m (relative to the bound when larger than 1 m): "on the bound"
 
 
@@ -24,13 +25,10 @@ class TranslationalHardStop(TwoPortTranslational):
 
     f is the through variable at R (f_C = -f), so a positive f pushes R back down.  The contact
     region is a mode (0 free, 1 upper contact, -1 lower contact, logged as ``<block>.mode``)
-    that changes only at events, decided as the Rotational Hard Stop decides them: beyond a
-    bound by more than a band of 1e-9 m (relative to bounds beyond 1 m), contact; within the
-    band the direction of v decides (outwards: contact, inwards: free), and a |v| below 1e-9
-    m/s keeps the current region, so that a contact whose force fades to nothing while the
-    body rests on the bound does not end and begin again on round-off.  Zero crossings at the
-    bounds and at the band's edges stop the integrator; at the start the position decides,
-    with v breaking the tie on a bound.  A stop may start in
+    that changes only at events: zero crossings of x - upper and x - lower stop the integrator
+    and ``transition`` decides the region from x and the direction of v (contact begins
+    beyond a bound moving outwards and ends inside it moving inwards; at the start the
+    position alone decides, with v breaking the tie on a bound).  A stop may start in
     contact, and a far-away bound makes it one-sided.  Stored energy k p^2 / 2 in contact;
     the damping part's power is dissipated (logged as ``power_dissipated``).
     """
@@ -76,17 +74,13 @@ class TranslationalHardStop(TwoPortTranslational):
             return ca.if_else(mode == UPPER, upper, ca.if_else(mode == LOWER, lower, 0.0))
 
         b.equation(f - by_region(spring_upper + damping_upper, spring_lower + damping_lower))
-        b.zero_crossing(x - p.upper_bound, "upper bound")
-        b.zero_crossing(x - p.lower_bound, "lower bound")
-        # the edges of the band around each bound in which the direction of v decides (see
-        # contact_region): they catch a body that crosses a bound too slowly for its
-        # direction to tell, or that starts at rest on it
-        band_upper = BAND * ca.fmax(1.0, ca.fabs(p.upper_bound))
-        band_lower = BAND * ca.fmax(1.0, ca.fabs(p.lower_bound))
-        b.zero_crossing(ca.if_else(mode == UPPER, x - (p.upper_bound - band_upper),
-                                   x - (p.upper_bound + band_upper)), "upper bound band")
-        b.zero_crossing(ca.if_else(mode == LOWER, x - (p.lower_bound + band_lower),
-                                   x - (p.lower_bound - band_lower)), "lower bound band")
+        # in contact, the bound's event is moved inside by twice the band: a contact held at
+        # rest on its bound (kept by the rule below) still lets go where it clearly separates
+        release = 2.0 * ON_BOUND
+        b.zero_crossing(x - p.upper_bound + ca.if_else(
+            mode == UPPER, release * ca.fmax(1.0, ca.fabs(p.upper_bound)), 0.0), "upper bound")
+        b.zero_crossing(x - p.lower_bound - ca.if_else(
+            mode == LOWER, release * ca.fmax(1.0, ca.fabs(p.lower_bound)), 0.0), "lower bound")
         dissipated = b.output("power_dissipated",
                               by_region(damping_upper * v, damping_lower * v), "W")
         b.energy(stored=by_region(0.5 * k * pen_upper * pen_upper,
@@ -98,10 +92,10 @@ class TranslationalHardStop(TwoPortTranslational):
         upper = self.values["upper_bound"]
         lower = self.values["lower_bound"]
         current = int(state.mode("mode"))
-        if state.initial and current == FREE:  # once in contact, the band's rule holds
+        if state.initial:
             new = _initial_region(x, v, upper, lower)
         else:
-            new = contact_region(x, v, current, upper, lower)
+            new = _next_region(x, v, upper, lower, current, state["f"])
         return {"mode": new} if new != current else None
 
     def mode_quantities(self, state):
@@ -123,5 +117,34 @@ def _initial_region(x, v, upper, lower):
     if x > upper or (_on(x, upper) and v > 0.0):
         return UPPER
     if x < lower or (_on(x, lower) and v < 0.0):
+        return LOWER
+    return FREE
+
+
+def _next_region(x, v, upper, lower, current, f):
+    """The region after an event: a contact begins when the body is beyond a bound (or on it)
+    and moving outwards, and ends when it is back on the bound or inside and not moving
+    outwards.
+
+    The velocity condition gives the rule a hysteresis that the event handling needs: the
+    state is made consistent after each mode change, and that projection may move x by a
+    small amount back across the bound that was just crossed; deciding on position alone
+    would then switch the mode straight back, and the same crossing would recur.  On a bound,
+    a speed below SLOW is round-off and keeps a contact: one whose force decays to nothing
+    while it is held (a massless body coming to rest on the bound) does not let go on the
+    sign of that round-off, nor while the contact still pushes (f); it lets go once the body
+    is clearly inside (its event is there)."""
+    still = abs(v) <= SLOW
+    if current == UPPER:
+        if v > 0.0 or x > upper + _band(upper) or (_on(x, upper) and (still or f > 0.0)):
+            return UPPER
+        return LOWER if x < lower and v < 0.0 else FREE
+    if current == LOWER:
+        if v < 0.0 or x < lower - _band(lower) or (_on(x, lower) and (still or f < 0.0)):
+            return LOWER
+        return UPPER if x > upper and v > 0.0 else FREE
+    if (x > upper and v >= 0.0) or (_on(x, upper) and v > 0.0):
+        return UPPER
+    if (x < lower and v <= 0.0) or (_on(x, lower) and v < 0.0):
         return LOWER
     return FREE
