@@ -18,6 +18,7 @@ LOOSEST_ALGEBRAIC_TOLERANCE = 100.0  # an algebraic unknown's atol, at most this
 RESTART_NEWTON_STEPS = 2  # Newton steps that make a restart state consistent
 TIME_RESOLUTION = 16 * np.finfo(float).eps  # relative: the times IDA can tell apart
 DENSE_INDEX1 = 200  # unknowns up to which the index-1 matrix is factored dense
+FLIPS = " ⇄ "  # between the values a mode flips between, in an error
 
 
 class ModeState:
@@ -328,10 +329,15 @@ class Runtime:
         return lambda b: scipy.linalg.lu_solve(factors, b, check_finite=False)
 
     def decide_modes(self, t, y, yp, recorder, initial=False):
-        """Run every block's transition rule on one consistent state until no mode changes."""
+        """Run every block's transition rule on one consistent state until no mode changes.
+
+        All blocks decide on the same state, then the state is projected onto the new modes
+        and they decide again.  The iteration is bounded: after MAX_MODE_ITERATIONS rounds
+        the run ends with an error that names the blocks, the modes that flip and the
+        quantities they decide on."""
         if not self.deciders:
             return y, yp
-        history = []
+        flips = {}  # mode index: the values it took
         before_projection = None
         for _ in range(MAX_MODE_ITERATIONS):
             observed = self.observe(t, y, yp)
@@ -349,16 +355,39 @@ class Runtime:
             before = self.m.copy()
             for index, path, name, old, new in changes:
                 self.m[index] = new
-                history.append(path)
+            self.hold_simultaneous_breakaways(t, y, yp, before, observed)
             self.share_redundant_locks(t, y, yp, before)
             self._record_changes(t, before)
+            for index in np.flatnonzero(self.m != before):
+                flips.setdefault(index, []).extend([before[index], self.m[index]])
             if not initial:
                 before_projection = (y.copy(), yp.copy())
             y, yp = self.project(t, y, yp, keep_required=initial)
-        blocks = sorted(set(history))
-        raise self.failure(f"mode iteration at t = {t:.6g} s did not settle after "
-                           f"{MAX_MODE_ITERATIONS} rounds; blocks changing: {', '.join(blocks)}",
-                           recorder)
+        raise self.failure(self._unsettled(t, y, yp, flips), recorder)
+
+    def _unsettled(self, t, y, yp, flips):
+        """The error text for a mode iteration that does not settle: each block whose modes
+        flip, with the values they flip between and the quantities its rule decides on."""
+        observed = self.observe(t, y, yp)
+        blocks = {}
+        for index, values in flips.items():
+            path, name, _, log, labels = self.compiled.modes[index]
+            modes = blocks.setdefault(path, [])
+            if log or labels:  # an internal flag is not named
+                shown = list(dict.fromkeys(_label(self.compiled, index, v) for v in values))
+                modes.append(f"{name} {FLIPS.join(shown)}")
+        parts = []
+        for path, modes in blocks.items():
+            component = self.components[path]
+            text = path + (": " + ", ".join(modes) if modes else "")
+            if hasattr(component, "mode_quantities"):
+                state = ModeState(self, path, t, observed, False)
+                text += " (" + ", ".join(
+                    f"{what} {value:.3g}" + (f" {unit}" if unit else "") for what, value, unit
+                    in component.mode_quantities(state)) + ")"
+            parts.append(text)
+        return (f"mode iteration at t = {t:.6g} s did not settle: the modes of these blocks "
+                f"keep flipping: {'; '.join(parts)}")
 
     def _book_projection_loss(self, t, y, before_projection, observed):
         """Book the energy of the jump that a projection after a mode change made (y the state
@@ -405,7 +434,7 @@ class Runtime:
         they let go (its constraint is tested again at every event), so two clutches in series
         or a clutch parallel to a gear path never make the equations singular."""
         candidates = [(path, comp) for path, comp in self.sharers
-                      if comp.holds_lock(lambda name, p=path: self.m[self.mode_index[(p, name)]])]
+                      if self._holds(comp, path, self.m)]
         if not candidates:
             return
         # a lock that was relieved and now claims the torque itself goes first
@@ -431,6 +460,44 @@ class Runtime:
                 accepted.append(row)
                 rank += 1
                 self._set_modes(path, comp.carry_modes)
+
+    def hold_simultaneous_breakaways(self, t, y, yp, before, observed):
+        """Locks that break away together where their slipping together leaves a motion
+        undetermined (two clutches in series with no inertia between them): only the one that
+        passes the least torque slipping (its kinetic capacity) slips; the others stay locked.
+
+        They are locked again one at a time, the largest kinetic capacity first (on a tie, the
+        one later in the model), until the equations are regular.  This is what a small inertia
+        between them would do: the clutch whose friction is weaker slips, and the others carry
+        its kinetic torque, below their static limits, which the torque had just reached."""
+        released = [(path, comp) for path, comp in self.sharers
+                    if self._holds(comp, path, before) and not self._holds(comp, path, self.m)]
+        if len(released) < 2 or self._regular(t, y, yp):
+            return
+        order = {path: k for k, path in enumerate(self.components)}
+        capacity = {path: comp.slip_capacity(ModeState(self, path, t, observed, False))
+                    for path, comp in released}
+        released.sort(key=lambda item: (-capacity[item[0]], -order[item[0]]))
+        decided = self.m.copy()
+        for path, _ in released[:-1]:
+            for (owner, _), index in self.mode_index.items():
+                if owner == path:
+                    self.m[index] = before[index]
+            if self._regular(t, y, yp):
+                return
+        self.m[:] = decided  # the break-aways are not the cause: the projection reports it
+
+    def _regular(self, t, y, yp):
+        """Whether the equations and the active switched constraints have full row rank."""
+        import scipy.sparse as sp
+
+        from .initialize import equations_and_constraints, independent_rows
+
+        rows = equations_and_constraints(self, t, y, yp)
+        return independent_rows(rows, sp.csr_matrix((0, rows.shape[1]))) is not None
+
+    def _holds(self, component, path, modes):
+        return component.holds_lock(lambda name: modes[self.mode_index[(path, name)]])
 
     def _carried(self, item, modes):
         return self._in_modes(item, modes, item[1].carry_modes)
