@@ -45,7 +45,7 @@ OPEN_AT_OWN = {  # measured closure at the example's own settings
     "sdl_custom_planetary_gear": ACCURACY + " (1.1e-6)",
     "sdl_dual_clutch": ACCURACY + " (7.4e-6)",
     "sdl_simple_transmission": ACCURACY + " (3.5e-6)",
-    "sdl_stepping_mechanism": ACCURACY + " (1.6e-5)",
+    "sdl_stepping_mechanism": ACCURACY + " (3.3e-5)",
     "vehicle_ftp75": ACCURACY + " (rtol 1e-5: 2.9e-6)",
 }
 OPEN_TIGHT = {  # rtol 1e-10

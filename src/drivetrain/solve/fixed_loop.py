@@ -26,6 +26,7 @@ _jit = numba.njit(cache=True, error_model="numpy")
 SAME_TIME = 1e-9           # a step shorter than this fraction of h is no step: t is there
 ROOT_ITERATIONS = 8        # regula falsi steps locating a root inside a step
 UNCONVERGED = 1e-3         # a last Newton correction above this (relative) counts as unconverged
+CONVERGED = 1e-13          # a Newton correction below this (relative) ends the iteration early
 
 
 @_jit
@@ -145,11 +146,15 @@ def _step(model, p, m, t_to, size, y_start, yp_start, y, yp, differential, trape
             work_r[i] = -work_r[i]
         if not _lu_solve(work_jm, work_r):
             return -1
-        worst = 0.0
+        worst, largest = 0.0, 0.0
         for i in range(n):
             y[i] += work_r[i]
+            change = abs(work_r[i]) / (1.0 + abs(y[i]))
+            largest = max(largest, change)
             if checked[i]:
-                worst = max(worst, abs(work_r[i]) / (1.0 + abs(y[i])))
+                worst = max(worst, change)
+        if largest <= CONVERGED:  # every unknown, the energy accumulators included
+            break
     _method_rates(y, yp, y_start, yp_start, size, differential, trapezoidal)
     for i in range(n):
         if not (np.isfinite(y[i]) and np.isfinite(yp[i])):
