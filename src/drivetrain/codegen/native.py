@@ -23,13 +23,15 @@ _JACOBIAN_SIGNATURE = ctypes.CFUNCTYPE(None, ctypes.c_double, *[_POINTER] * 4, c
 _ROWS_SIGNATURE = ctypes.CFUNCTYPE(None, ctypes.c_int64, *[_POINTER] * 6)
 
 
-def model_object_code(residual, jacobian, roots, observe, sizes):
+def model_object_code(residual, jacobian, roots, observe, sizes, event_functions=()):
     """Object code of the four CasADi functions (inputs t, y, yp, p, m[, cj]) and of
-    ``observe_rows`` and the IDA adapters; sizes: "y", "m", "observe" (entry counts)."""
+    ``observe_rows`` and the IDA adapters; sizes: "y", "m", "observe" (entry counts).
+    ``event_functions``: (name, function) pairs with the inputs t, y, yp, p, m that run at
+    events (the initial-value conditions, the switched constraints, their Jacobians)."""
     module = ir.Module(name="drivetrain_model")
     emitted = {name: emit_function(module, function, name) for name, function in
                (("residual", residual), ("jacobian", jacobian), ("roots", roots),
-                ("observe", observe))}
+                ("observe", observe), *event_functions)}
     emit_rows(module, "observe_rows", emitted["observe"],
               {"y": sizes["y"], "m": sizes["m"], "out": sizes["observe"]})
     emit_callbacks(module, "", emitted["residual"], emitted["jacobian"], emitted["roots"])
@@ -45,19 +47,21 @@ def _result_address(array):
 class NativeModel:
     """The loaded functions, called like the Python ones: ``residual(t, y, yp, p, m, out)``,
     ``jacobian(t, y, yp, p, m, cj, out)``, ``roots(...)``, ``observe(...)``,
-    ``observe_rows(times, ys, yps, p, ms, out)``."""
+    ``observe_rows(times, ys, yps, p, ms, out)``, and the event functions by name
+    (``call(name, t, y, yp, p, m, out)``)."""
 
     NAMES = ("residual", "jacobian", "roots", "observe", "observe_rows", "ida_residual",
              "ida_jacobian_dense", "ida_jacobian_sparse", "ida_roots")
 
-    def __init__(self, machine):
-        self.addresses = {name: machine.address(name) for name in self.NAMES}
+    def __init__(self, machine, event_functions=()):
+        self.addresses = {name: machine.address(name)
+                          for name in self.NAMES + tuple(event_functions)}
         # what the compiled solver loops take: the residual, Jacobian and roots by address
         self.loop_functions = np.array([self.addresses[name]
                                         for name in ("residual", "jacobian", "roots")],
                                        dtype=np.int64)
         self._calls = {name: _MODEL_SIGNATURE(self.addresses[name])
-                       for name in ("residual", "roots", "observe")}
+                       for name in ("residual", "roots", "observe", *event_functions)}
         self._jacobian = _JACOBIAN_SIGNATURE(self.addresses["jacobian"])
         self._rows = _ROWS_SIGNATURE(self.addresses["observe_rows"])
 
@@ -74,6 +78,10 @@ class NativeModel:
 
     def observe(self, t, y, yp, p, m, out):
         self._call("observe", t, y, yp, p, m, out)
+
+    def call(self, name, t, y, yp, p, m, out):
+        """Any function with the inputs t, y, yp, p, m, by name."""
+        self._call(name, t, y, yp, p, m, out)
 
     def jacobian(self, t, y, yp, p, m, cj, out):
         y, yp, p, m = (np.ascontiguousarray(a, dtype=np.float64) for a in (y, yp, p, m))

@@ -28,6 +28,9 @@ from ..errors import StructureError
 
 LOG = logging.getLogger("drivetrain.compile")
 VELOCITY_UNITS = ("rad/s", "m/s")
+# the functions with the inputs (t, y, yp, p, m) that run at events and at the start
+EVENT_FUNCTIONS = ("fixings", "fixings_jacobian", "switched", "switched_active",
+                   "switched_jacobian", "stored_curvature")
 SOURCE_ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -116,7 +119,8 @@ class CompiledSystem:
             from ..codegen.native import NativeModel
             from ..solve.sundials import accessor_symbols
 
-            self.native = NativeModel(machine_code.load(self.object_code, accessor_symbols()))
+            self.native = NativeModel(machine_code.load(self.object_code, accessor_symbols()),
+                                      EVENT_FUNCTIONS)
         return self.native
 
     def save(self):
@@ -361,9 +365,10 @@ def _machine_code(compiled):
 
     functions = [compiled.functions.function(name)
                  for name in ("residual", "jacobian", "roots", "observe")]
+    at_events = [(name, compiled.functions.function(name)) for name in EVENT_FUNCTIONS]
     sizes = {"y": compiled.n, "m": len(compiled.modes), "observe": compiled.sizes["observe"]}
     try:
-        return model_object_code(*functions, sizes)
+        return model_object_code(*functions, sizes, at_events)
     except Untranslatable as problem:
         LOG.warning("%s; this model's functions are evaluated by CasADi, which is slower",
                     problem)

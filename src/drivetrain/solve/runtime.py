@@ -79,9 +79,8 @@ class Runtime:
         self._functions = compiled.functions
 
     # ---- generated functions -------------------------------------------------------------
-    # the hot functions and the observed quantities run as machine code when the model has it
-    # (native), else CasADi evaluates them; the others are always CasADi functions.  The
-    # *_into forms write into a given array; the plain forms return a copy.
+    # every function runs as machine code when the model has it (native), else CasADi
+    # evaluates it.  The *_into forms write into a given array; the plain forms return a copy.
     def _evaluate(self, name, out, t, y, yp, *extra):
         if self.native is not None:
             getattr(self.native, name)(t, y, yp, self.p, self.m, *extra, out)
@@ -106,7 +105,11 @@ class Runtime:
     def roots(self, t, y, yp):
         return self.roots_into(t, y, yp, self._g).copy()
 
-    def _cold(self, name, buffer, t, y, yp):
+    def _at_event(self, name, buffer, t, y, yp):
+        """A function that runs at events and at the start (copied out)."""
+        if self.native is not None:
+            self.native.call(name, t, y, yp, self.p, self.m, buffer)
+            return buffer.copy()
         return self._functions.into(name, buffer, t, y, yp, self.p, self.m).copy()
 
     def observe(self, t, y, yp):
@@ -122,22 +125,22 @@ class Runtime:
         return out
 
     def fixings(self, t, y, yp):
-        return self._cold("fixings", self._fix, t, y, yp)
+        return self._at_event("fixings", self._fix, t, y, yp)
 
     def fixings_jacobian(self, t, y, yp):
-        return self._cold("fixings_jacobian", self._fixj, t, y, yp)
+        return self._at_event("fixings_jacobian", self._fixj, t, y, yp)
 
     def switched(self, t, y, yp):
-        return self._cold("switched", self._sw, t, y, yp)
+        return self._at_event("switched", self._sw, t, y, yp)
 
     def switched_active(self, t, y, yp):
-        return self._cold("switched_active", self._swa, t, y, yp)
+        return self._at_event("switched_active", self._swa, t, y, yp)
 
     def switched_jacobian(self, t, y, yp):
-        return self._cold("switched_jacobian", self._swj, t, y, yp)
+        return self._at_event("switched_jacobian", self._swj, t, y, yp)
 
     def stored_curvature(self, t, y, yp):
-        return self._cold("stored_curvature", np.zeros(self.n), t, y, yp)
+        return self._at_event("stored_curvature", np.zeros(self.n), t, y, yp)
 
     # ---- states --------------------------------------------------------------------------
     def initialize(self, recorder):
