@@ -430,6 +430,15 @@ def test_20000_blocks_read_in_linear_time(tmp_path):
     assert large_time < 30.0
 
 
+def test_a_warning_about_many_free_ports_lists_ten_and_counts_the_rest(tmp_path, capfd):
+    path = write(tmp_path, free_inertias(500))
+    assert cli.main(["check", str(path)]) == 0
+    _, err = capfd.readouterr()
+    (warning,) = err.splitlines()
+    assert warning.count(".I") == 10 and "… and 490 more are not connected" in warning
+    assert len(warning) < 300
+
+
 # ---- 9. noise on success --------------------------------------------------------------------
 def test_large_model_runs_quietly(tmp_path, capfd):
     path = write(tmp_path, free_inertias(70))

@@ -26,7 +26,7 @@ import warnings
 
 from . import __version__
 from .errors import ModelError
-from .limits import shorten
+from .limits import listed, shorten
 
 OK, MODEL_ERROR, USAGE_ERROR = 0, 1, 2
 FORMATS = ("csv", "parquet", "mat")
@@ -546,7 +546,7 @@ def command_check(args):
         print(f"{args.model}: warning: log pattern {shorten(pattern)} matches no variable",
               file=sys.stderr)
     if free:
-        print(f"{args.model}: warning: {', '.join(free)} {'are' if len(free) > 1 else 'is'} not "
+        print(f"{args.model}: warning: {listed(free)} {'are' if len(free) > 1 else 'is'} not "
               "connected to anything (a free end carries no torque or force)", file=sys.stderr)
     return OK
 

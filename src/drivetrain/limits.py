@@ -48,6 +48,7 @@ not allowed."""
 
 # ---- messages -------------------------------------------------------------------------------
 MAX_QUOTE = 80
+MAX_LISTED = 10  # names listed in one message; the rest are counted
 """Longest quoted value in an error message; longer ones are shortened (see ``shorten``)."""
 
 
@@ -58,6 +59,17 @@ class LimitError(ModelError):
 def count(number):
     """``9387420489`` -> ``'9 387 420 489'`` (thin groups of three, for big counts)."""
     return f"{number:,}".replace(",", " ")
+
+
+def listed(names, most=MAX_LISTED, last=", "):
+    """Names joined for a message, at most ``most`` of them: "A.I, B.I, … and 19 990 more"
+    beyond that.  ``last`` joins the last two of a complete list ("A.I and B.I")."""
+    names = list(names)
+    if len(names) > most:
+        return ", ".join(names[:most]) + f", … and {count(len(names) - most)} more"
+    if len(names) <= 1:
+        return "".join(names)
+    return ", ".join(names[:-1]) + last + names[-1]
 
 
 def shorten(value, limit=MAX_QUOTE):

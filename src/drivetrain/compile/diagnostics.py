@@ -33,6 +33,7 @@ import dataclasses
 import numpy as np
 
 from ..errors import StructureError
+from ..limits import listed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -436,7 +437,4 @@ def _first(items, count=8):
 
 
 def _and(items):
-    items = list(items)
-    if len(items) <= 1:
-        return "".join(items)
-    return ", ".join(items[:-1]) + " and " + items[-1]
+    return listed(items, last=" and ")
