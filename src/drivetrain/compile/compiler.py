@@ -464,7 +464,9 @@ def _start_point(system, ca):
 def _layout(system, dummies, ca):
     """The unknowns y (with a flag: differential) and the symbols standing in y' for each."""
     slots, derivative_symbols = [], []
-    used = {s.name() for e, _, _ in system.equations for s in ca.symvar(e)}
+    from .structure import symbol_names
+
+    used = {name for e, _, _ in system.equations for name in symbol_names(e, system)}
     for variable in system.variables:
         if variable.order != 0:
             continue

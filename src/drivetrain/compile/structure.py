@@ -423,15 +423,20 @@ def eliminate_explicit(system, candidates, rates):
             held.update(symbol_names(expr))
     chosen = {}  # equation index -> (variable name, coefficient)
     taken = set()
+    linear_equation = {}  # equation index -> whether it is affine in its unknowns
     for rank in range(3):  # the unknown's own block's equations, other blocks', node balances
         for i in physical:
             expr, path, _ = system.equations[i]
-            if i in chosen or (path == "node") != (rank == 2):
+            if i in chosen or path in switching or (path == "node") != (rank == 2):
                 continue
-            names = [n for n in symbol_names(expr, system) if n in linear and n not in taken
-                     and (rank != 0 or _owner(n) == path)]
             inside = symbol_names(expr, system)
-            if not names or path in switching or not _is_linear(expr, inside, system, unknowns):
+            names = [n for n in inside if n in linear and n not in taken
+                     and (rank != 0 or _owner(n) == path)]
+            if not names:
+                continue
+            if i not in linear_equation:
+                linear_equation[i] = _is_linear(expr, inside, system, unknowns)
+            if not linear_equation[i]:
                 continue
             with_rates = any(n in rates for n in inside)
             for name in names:
