@@ -365,3 +365,16 @@ def test_manual_transmission_example_on_both_solvers(solver):
                                                         "sync.cone_stop_a"))]
     assert result["input.w"][-1] == pytest.approx(2.0 * result["output.w"][-1], rel=1e-6)
     assert result.energy_balance()["relative_closure"] < (1e-5 if solver == "variable" else 1e-3)
+
+
+def test_a_fixed_step_too_long_for_a_fast_shift_says_which_block_and_step():
+    """The linkage hits the cone at 4 m/s and crosses the detent's hump within one 1 ms step:
+    the error names the detent and a step that works, and that step runs the shift."""
+    model = shift_model("Synchronizer", *SHIFT)
+    with pytest.raises(dt.SimulationError) as failure:
+        model.simulate(stop_time=0.3, solver="fixed", fixed_step=1e-3)
+    message = str(failure.value)
+    assert "sync.detent" in message and "use fixed_step 0.0002 s" in message
+    assert failure.value.partial_result.time[-1] == pytest.approx(0.011, abs=1e-3)
+    result = model.simulate(stop_time=0.3, solver="fixed", fixed_step=2e-4)
+    assert result.time[-1] == pytest.approx(0.3)

@@ -10,7 +10,7 @@ import logging
 
 import numpy as np
 
-from ..errors import SimulationError
+from ..errors import InitializationError, SimulationError
 from . import fixed_loop
 
 LOG = logging.getLogger("drivetrain.solver")
@@ -57,11 +57,18 @@ def run_fixed(runtime, recorder, stop_time, step, method, iterations, output_int
         if status == fixed_loop.ROOT and runtime.violated_guard(t, y, yp) is not None:
             recorder.add(t, y, yp)  # the row where a block's limit was crossed
         runtime.check_guards(t, y, yp, recorder)
-        if status == fixed_loop.TIME_EVENT:
-            y, yp = runtime.project(t, y, yp)  # inputs jump: a new consistent state
         if status in (fixed_loop.ROOT, fixed_loop.TIME_EVENT):
             before = len(runtime.events)
-            y, yp = runtime.handle_event(t, y, yp, recorder)
+            try:
+                if status == fixed_loop.TIME_EVENT:
+                    y, yp = runtime.project(t, y, yp)  # inputs jump: a new consistent state
+                y, yp = runtime.handle_event(t, y, yp, recorder)
+            except InitializationError as problem:
+                raise InitializationError(
+                    f"{problem}; on the fixed-step solver this means that one step of "
+                    f"{step:g} s went further than the blocks named can follow (a steep "
+                    f"characteristic crossed at speed): use fixed_step {step / 5:g} s, or "
+                    "the variable-step solver") from None
             if len(runtime.events) > before or status == fixed_loop.TIME_EVENT:
                 recorder.add(t, y, yp)  # the event's row holds the values after it
     unconverged = int(counters[1])
