@@ -15,6 +15,7 @@ import math
 import casadi as ca
 
 from drivetrain.core import Choice, Param, rules
+from drivetrain.core.crossings import CrossingSides
 
 V_BELT = {"belt_type": "v_belt"}
 MAX_TENSION = {"maximum_tension": "specify_maximum_tension"}
@@ -105,20 +106,11 @@ def tension_transition(component, state, names, what):
     """New value of ``tension_lost`` (or None): 1 while some end's tension is below zero; warn
     when an end loses tension."""
     current = state.mode("tension_lost")
-    # at its crossing a tension may be exactly 0: it is then on the side being entered, the
-    # opposite of the side it was on at the last decision where it was not 0
+    # at its crossing a tension may be exactly 0: it is on the side being entered
     if state.initial or not hasattr(component, "_tension_sides"):
-        component._tension_sides = {}
-    sides = component._tension_sides
-    slack = []
-    for end, name in names.items():
-        tension = state[name]
-        if tension != 0.0:
-            sides[end] = tension > 0.0
-            if tension < 0.0:
-                slack.append(end)
-        elif sides.get(end, False):
-            slack.append(end)
+        component._tension_sides = CrossingSides()
+    slack = [end for end, name in names.items()
+             if component._tension_sides.side(end, state[name], state.t) < 0.0]
     new = LOST if slack else TAUT
     if new == current:
         return None

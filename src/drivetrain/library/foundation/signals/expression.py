@@ -1,6 +1,7 @@
 """A physical signal computed from a formula in time and the inputs."""
 
 from drivetrain.core import Param, SignalOut, Text, rules
+from drivetrain.core.crossings import CrossingSides
 from drivetrain.errors import ParameterError
 from drivetrain.library.foundation.signals._expression import (
     COMPARE, MAX_INPUTS, ExpressionSyntaxError, comparisons, parse, to_casadi)
@@ -92,28 +93,14 @@ class Expression(VariableInputs, MathBlock):
         b.equation(b.port("out").u - to_casadi(self._parsed(), b.time, inputs, compare))
 
     def transition(self, state):
-        # At a zero crossing the solver stops where a - b is on the new side or exactly 0.  At
-        # exactly 0 the condition takes the value of the side being entered, the opposite of
-        # the side a - b was on at the previous decision (so that the solver, restarted there,
-        # goes on with the condition that holds after the crossing); with no such side yet
-        # (a - b has been 0 at every decision so far) the comparison itself decides.  A side
-        # seen at this same event (the state re-initialised after a decision moved a - b to 0)
-        # is the side being entered: the condition stays.
+        # each comparison a - b decides on the side of zero that a - b is on just after the
+        # event (at exactly 0, the side being entered; with no side known, 0 itself)
         if state.initial or not hasattr(self, "_sides"):
-            self._sides = {}
+            self._sides = CrossingSides()
         changes = {}
         for k, op in enumerate(self._switches(), start=1):
-            difference = state[f"switch{k}"]
-            if difference != 0.0:
-                self._sides[k] = (1.0 if difference > 0 else -1.0, state.t)
-                holds = COMPARE[op](difference, 0.0)
-            elif k in self._sides and self._sides[k][1] == state.t:
-                holds = state.mode(f"condition{k}") == 1.0
-            elif k in self._sides:
-                holds = COMPARE[op](-self._sides[k][0], 0.0)
-            else:
-                holds = COMPARE[op](0.0, 0.0)
-            holds = 1.0 if holds else 0.0
+            side = self._sides.side(k, state[f"switch{k}"], state.t)
+            holds = 1.0 if COMPARE[op](side, 0.0) else 0.0
             if holds != state.mode(f"condition{k}"):
                 changes[f"condition{k}"] = holds
         return changes or None
