@@ -79,9 +79,12 @@ class NativeModel:
     def observe(self, t, y, yp, p, m, out):
         self._call("observe", t, y, yp, p, m, out)
 
-    def call(self, name, t, y, yp, p, m, out):
-        """Any function with the inputs t, y, yp, p, m, by name."""
-        self._call(name, t, y, yp, p, m, out)
+    def call(self, name, t, y, yp, p, m, *extra):
+        """Any model function by name: ``call(name, t, y, yp, p, m[, cj], out)``."""
+        if name == "jacobian":
+            self.jacobian(t, y, yp, p, m, *extra)
+        else:
+            self._call(name, t, y, yp, p, m, *extra)
 
     def jacobian(self, t, y, yp, p, m, cj, out):
         y, yp, p, m = (np.ascontiguousarray(a, dtype=np.float64) for a in (y, yp, p, m))

@@ -480,23 +480,22 @@ def _entering_linearly(system, rows, candidates, unknowns):
         return set()
     F = ca.vertcat(*[system.equations[i][0] for i in rows])
     X = ca.vertcat(*[system.by_name[n].symbol for n in candidates])
-    coefficients = ca.jacobian(F, X)
-    columns = coefficients.sparsity().get_col()
-    nonlinear = {candidates[c] for c, entry in zip(columns, coefficients.nonzeros())
-                 if not entry.is_constant() and _holds_unknown(entry, unknowns)}
-    return set(candidates) - nonlinear
+    return set(candidates) - {candidates[c] for c in _coefficients_holding(F, X, unknowns)}
 
 
 def _is_linear(expr, names, system, unknowns):
     """Whether expr is affine in every unknown it holds."""
-    inside = [system.by_name[n].symbol for n in names if n in unknowns]
-    gradient = ca.jacobian(expr, ca.vertcat(*inside))
-    return not any(_holds_unknown(entry, unknowns) for entry in gradient.nonzeros()
-                   if not entry.is_constant())
+    inside = ca.vertcat(*[system.by_name[n].symbol for n in names if n in unknowns])
+    return not _coefficients_holding(expr, inside, unknowns)
 
 
-def _holds_unknown(expr, unknowns):
-    return any(s.name() in unknowns for s in ca.symvar(expr))
+def _coefficients_holding(F, X, unknowns):
+    """The columns of dF/dX with an entry that holds one of ``unknowns`` (the unknowns that
+    F holds nonlinearly, with others or alone)."""
+    coefficients = ca.jacobian(F, X)
+    columns = coefficients.sparsity().get_col()
+    return {c for c, entry in zip(columns, coefficients.nonzeros())
+            if not entry.is_constant() and any(s.name() in unknowns for s in ca.symvar(entry))}
 
 
 def _dependencies(definitions, position):

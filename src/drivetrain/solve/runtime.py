@@ -83,7 +83,7 @@ class Runtime:
     # evaluates it.  The *_into forms write into a given array; the plain forms return a copy.
     def _evaluate(self, name, out, t, y, yp, *extra):
         if self.native is not None:
-            getattr(self.native, name)(t, y, yp, self.p, self.m, *extra, out)
+            self.native.call(name, t, y, yp, self.p, self.m, *extra, out)
             return out
         return self._functions.into(name, out, t, y, yp, self.p, self.m, *extra)
 
@@ -107,10 +107,7 @@ class Runtime:
 
     def _at_event(self, name, buffer, t, y, yp):
         """A function that runs at events and at the start (copied out)."""
-        if self.native is not None:
-            self.native.call(name, t, y, yp, self.p, self.m, buffer)
-            return buffer.copy()
-        return self._functions.into(name, buffer, t, y, yp, self.p, self.m).copy()
+        return self._evaluate(name, buffer, t, y, yp).copy()
 
     def observe(self, t, y, yp):
         return self._evaluate("observe", self._obs, t, y, yp).copy()
